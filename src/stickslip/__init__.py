@@ -1,0 +1,18 @@
+"""stickslip — torsional stick-slip vibration of drill strings and laboratory test rigs.
+
+Public API (everything else is internal)::
+
+    load_config, Config            parameters from TOML files or dicts, with units
+    simulate, metrics              one run and its steady-state metrics
+    bifurcation, stick_slip_map    sweeps over one or two config keys
+    sensitivity                    one-at-a-time, Morris and Sobol analyses
+    read_measurement, measured_metrics, identify   measured rig data
+"""
+
+from .config import Config, load_config
+from .errors import ConfigError, DataError, StickSlipError
+from .metrics import metrics
+from .simulate import simulate
+
+__all__ = ["Config", "load_config", "simulate", "metrics", "ConfigError", "DataError", "StickSlipError"]
+__version__ = "0.1.0"

@@ -1,0 +1,569 @@
+"""Event-driven Dormand–Prince 5(4) integrator with stick/slip modes (numba).
+
+The bit is in one of three modes: stuck (Ω1 ≡ 0, the friction balances the string torque), slipping
+forwards or slipping backwards. Mode switches happen at located events:
+
+* slipping → (stuck | reversed): the bit speed crosses zero; the bit sticks if the torque it must hold
+  is within the static limit, otherwise it slips on in the direction of that torque;
+* stuck → slipping: the torque the bit must hold reaches the static limit.
+
+An event is located on the step's quartic dense output by the Illinois method, then the state at the
+event is recomputed by a Runge–Kutta step of exactly the event's length, so no step ever straddles a
+switch and the result does not depend on any smoothing or on the output step.
+
+The same function detects the steady state on the fly (for the sweep engine, which stops there):
+
+* a periodic cycle: the state (Ω1, twist, Ω2, fifth state) at successive maxima of Ω1 — a Poincaré
+  section — repeats after 1…6 returns to within ``sstol`` of the scales;
+* an equilibrium: all rates below ``sstol`` for ``settle`` seconds, and in slip the Jacobian's
+  eigenvalues all in the left half plane (an unstable equilibrium is not "steady");
+* stuck for good: the same stationarity test while stuck.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from .friction import static_torque
+from .layout import (
+    AUTO, G_MAXSTEPS, I_W, G_RTOL, G_SE, G_SETTLE, G_SSTOL, G_STOP, G_SW, G_SX, G_TAU, I_TOP, NR, NS,
+    R_MAX, R_MEAN, R_MIN, R_MODE, R_NSTEPS, R_PERIOD, R_REGIME, R_STATUS, R_STICK, R_T, R_TSTEADY,
+    R_Y, RG_OSCILLATING, RG_STEADY, RG_STICK_SLIP, RG_STUCK, S_E, S_PHI, S_W1, S_W2, S_X,
+    ST_CONVERGED, ST_FAIL_NONFINITE, ST_FAIL_STEP, ST_FAIL_STEPS, ST_NOT_CONVERGED, STUCK, TOP_MOTOR,
+    TOP_PI, TOP_SPEED,
+)
+from .models import bit_torque, rhs, stuck_torque, top_torque
+
+# Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, Solving ODEs I, table 5.2)
+A21 = 1.0 / 5.0
+A31, A32 = 3.0 / 40.0, 9.0 / 40.0
+A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+A61, A62, A63, A64, A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0
+B1, B3, B4, B5, B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+E1, E3, E4, E5, E6, E7 = (-71.0 / 57600.0, 71.0 / 16695.0, -71.0 / 1920.0, 17253.0 / 339200.0,
+                          -22.0 / 525.0, 1.0 / 40.0)
+# quartic dense output (Shampine 1986, as in scipy's RK45): y(θ) = y0 + h Σ_j K_j Σ_k DP[j,k] θ^(k+1)
+DP = np.array([
+    [1.0, -8048581381.0 / 2820520608.0, 8663915743.0 / 2820520608.0, -12715105075.0 / 11282082432.0],
+    [0.0, 0.0, 0.0, 0.0],
+    [0.0, 131558114200.0 / 32700410799.0, -68118460800.0 / 10900136933.0, 87487479700.0 / 32700410799.0],
+    [0.0, -1754552775.0 / 470086768.0, 14199869525.0 / 1410260304.0, -10690763975.0 / 1880347072.0],
+    [0.0, 127303824393.0 / 49829197408.0, -318862633887.0 / 49829197408.0, 701980252875.0 / 199316789632.0],
+    [0.0, -282668133.0 / 205662961.0, 2019193451.0 / 616988883.0, -1453857185.0 / 822651844.0],
+    [0.0, 40617522.0 / 29380423.0, -110615467.0 / 29380423.0, 69997945.0 / 29380423.0],
+])
+
+NB = 16  # Poincaré section ring buffer
+MAXLAG = 6  # longest period (in returns to the section) recognised
+EV_ZERO = 0  # slip: s·Ω1 reaches zero
+EV_BREAK = 1  # stuck: |torque to hold| − T_static reaches zero
+EV_ACCEL = 2  # slip: dΩ1/dt changes sign (extremum of the bit speed)
+
+
+@njit(cache=True)
+def _step(P, tw, tT, mode, y, h, K, yt, ynew):
+    """One DP5 step of size h from y; K[0] = f(y) on entry, K[1..6] and ynew on exit (FSAL)."""
+    for i in range(NS):
+        yt[i] = y[i] + h * (A21 * K[0, i])
+    rhs(P, tw, tT, mode, yt, K[1])
+    for i in range(NS):
+        yt[i] = y[i] + h * (A31 * K[0, i] + A32 * K[1, i])
+    rhs(P, tw, tT, mode, yt, K[2])
+    for i in range(NS):
+        yt[i] = y[i] + h * (A41 * K[0, i] + A42 * K[1, i] + A43 * K[2, i])
+    rhs(P, tw, tT, mode, yt, K[3])
+    for i in range(NS):
+        yt[i] = y[i] + h * (A51 * K[0, i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
+    rhs(P, tw, tT, mode, yt, K[4])
+    for i in range(NS):
+        yt[i] = y[i] + h * (A61 * K[0, i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i] + A65 * K[4, i])
+    rhs(P, tw, tT, mode, yt, K[5])
+    for i in range(NS):
+        ynew[i] = y[i] + h * (B1 * K[0, i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i] + B6 * K[5, i])
+    rhs(P, tw, tT, mode, ynew, K[6])
+
+
+@njit(cache=True)
+def _error_norm(y, ynew, K, h, rtol, sc):
+    s = 0.0
+    for i in range(NS):
+        e = h * (E1 * K[0, i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i] + E7 * K[6, i])
+        d = rtol * max(abs(y[i]), abs(ynew[i]), sc[i])
+        s += (e / d) ** 2
+    return math.sqrt(s / NS)
+
+
+@njit(cache=True)
+def _dense(y, K, h, th, out):
+    """State at fraction θ of the step (quartic interpolant, 4th order)."""
+    t2 = th * th
+    t3 = t2 * th
+    t4 = t3 * th
+    for i in range(NS):
+        acc = 0.0
+        for j in range(7):
+            acc += K[j, i] * (DP[j, 0] * th + DP[j, 1] * t2 + DP[j, 2] * t3 + DP[j, 3] * t4)
+        out[i] = y[i] + h * acc
+
+
+@njit(cache=True)
+def _event(kind, P, tw, tT, mode, y, K, h, th, ytmp, dtmp):
+    _dense(y, K, h, th, ytmp)
+    if kind == EV_ZERO:
+        return (1.0 if mode > 0 else -1.0) * ytmp[S_W1]
+    if kind == EV_BREAK:
+        return abs(stuck_torque(P, ytmp)) - static_torque(P)
+    rhs(P, tw, tT, mode, ytmp, dtmp)
+    return dtmp[S_W1]
+
+
+@njit(cache=True)
+def _locate(kind, P, tw, tT, mode, y, K, h, a, ga, b, gb, ytmp, dtmp):
+    """Illinois (modified regula falsi) root of an event function on θ ∈ [a, b]; returns θ."""
+    side = 0
+    c = b
+    for _ in range(80):
+        c = (a * gb - b * ga) / (gb - ga)
+        gc = _event(kind, P, tw, tT, mode, y, K, h, c, ytmp, dtmp)
+        if gc == 0.0:
+            return c
+        if (gc > 0.0) == (gb > 0.0):
+            b, gb = c, gc
+            if side == -1:
+                ga *= 0.5
+            side = -1
+        else:
+            a, ga = c, gc
+            if side == 1:
+                gb *= 0.5
+            side = 1
+        if b - a <= 1e-14:
+            break
+    return c
+
+
+@njit(cache=True)
+def initial_mode(P, y):
+    """Mode of a state: the sign of Ω1, or at Ω1 = 0 stuck if the static limit holds."""
+    if y[S_W1] > 0.0:
+        return 1
+    if y[S_W1] < 0.0:
+        return -1
+    tq = stuck_torque(P, y)
+    if abs(tq) <= static_torque(P):
+        return STUCK
+    return 1 if tq > 0.0 else -1
+
+
+@njit(cache=True)
+def equilibrium_is_stable(P, tw, tT, mode, y, sc):
+    """True if the smooth slip-mode system is linearly stable at the stationary state y.
+
+    The Jacobian is taken by central differences over the dynamic states only (the bit angle is
+    cyclic; Ω2 is not a state in speed mode; the fifth state only in PI and motor modes).
+    """
+    top = int(P[I_TOP])
+    idx = np.empty(4, dtype=np.int64)
+    n = 0
+    idx[n] = S_X
+    n += 1
+    idx[n] = S_W1
+    n += 1
+    if top != TOP_SPEED:
+        idx[n] = S_W2
+        n += 1
+    if top == TOP_PI or top == TOP_MOTOR:
+        idx[n] = S_E
+        n += 1
+    J = np.empty((n, n))
+    yp = y.copy()
+    ym = y.copy()
+    fp = np.empty(NS)
+    fm = np.empty(NS)
+    for c in range(n):
+        j = idx[c]
+        d = 1e-7 * max(abs(y[j]), sc[j])
+        yp[:] = y
+        ym[:] = y
+        yp[j] += d
+        ym[j] -= d
+        rhs(P, tw, tT, mode, yp, fp)
+        rhs(P, tw, tT, mode, ym, fm)
+        for r in range(n):
+            J[r, c] = (fp[idx[r]] - fm[idx[r]]) / (2.0 * d)
+    ev = np.linalg.eigvals(J.astype(np.complex128))
+    for v in ev:
+        if v.real >= 0.0:
+            return False
+    return True
+
+
+@njit(cache=True)
+def _record_output(P, tw, tT, mode, st, io, out_y, out_tb, out_tt, out_mode):
+    for i in range(NS):
+        out_y[io, i] = st[i]
+    out_tb[io] = bit_torque(P, tw, tT, mode, st)
+    out_tt[io] = top_torque(P, st)
+    out_mode[io] = mode
+
+
+@njit(cache=True)
+def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_mode, res):
+    """Integrate one run from ``y0`` at t = 0 to ``t_end`` (or to its steady state, if G[G_STOP]).
+
+    Parameters
+    ----------
+    P : float64[NP]  parameter vector (see :mod:`.layout`)
+    tw, tT : float64[:]  friction table speeds (rad/s) and torques (N·m), used by the table law
+    y0 : float64[NS]  initial state;  mode0 : int  initial mode or AUTO
+    t_end : float  final time (s);  G : float64[NG]  integrator settings
+    out_t : float64[n]  output times (may be empty); out_y (n, NS), out_tb, out_tt, out_mode (n,)
+        are filled at those times (left untouched beyond an early stop)
+    res : float64[NR]  summary, filled on return (see layout R_*)
+    """
+    rtol = G[G_RTOL]
+    tau = G[G_TAU]
+    settle = G[G_SETTLE]
+    sstol = G[G_SSTOL]
+    stop = G[G_STOP] > 0.5
+    maxsteps = int(G[G_MAXSTEPS])
+    sc = np.empty(NS)
+    sc[S_PHI] = G[G_SX]
+    sc[S_X] = G[G_SX]
+    sc[S_W1] = G[G_SW]
+    sc[S_W2] = G[G_SW]
+    sc[S_E] = G[G_SE]
+    Ts = static_torque(P)
+
+    y = y0.copy()
+    mode = initial_mode(P, y) if mode0 == AUTO else mode0
+    if mode == STUCK:
+        y[S_W1] = 0.0
+    K = np.empty((7, NS))
+    yt = np.empty(NS)
+    ynew = np.empty(NS)
+    ytmp = np.empty(NS)
+    dtmp = np.empty(NS)
+    rhs(P, tw, tT, mode, y, K[0])
+
+    for i in range(NR):
+        res[i] = np.nan
+    nout = out_t.shape[0]
+    io = 0
+    while io < nout and out_t[io] <= 0.0:
+        _record_output(P, tw, tT, mode, y, io, out_y, out_tb, out_tt, out_mode)
+        io += 1
+
+    sec = np.zeros((NB, 8))  # t, Ω1, twist, Ω2, e, φ1, cumulative stuck time, min Ω1 since last
+    nsec = 0
+    stuck_cum = 0.0
+    run_min = np.inf
+    stat_since = -1.0
+    stat_checked = False
+    status = ST_NOT_CONVERGED
+    converged = False
+    t = 0.0
+    h = min(1e-3 * tau, t_end) if t_end > 0.0 else 0.0
+    nsteps = 0
+
+    while t < t_end:
+        if nsteps >= maxsteps:
+            status = ST_FAIL_STEPS
+            break
+        if h <= 1e-14 * max(1.0, t):
+            status = ST_FAIL_STEP
+            break
+        hh = min(h, t_end - t)
+        last = hh == t_end - t
+        _step(P, tw, tT, mode, y, hh, K, yt, ynew)
+        err = _error_norm(y, ynew, K, hh, rtol, sc)
+        if not math.isfinite(err):
+            h = 0.25 * hh
+            if h <= 1e-14 * max(1.0, t):
+                status = ST_FAIL_NONFINITE
+                break
+            continue
+        if err > 1.0:
+            h = hh * max(0.2, 0.9 * err ** -0.2)
+            continue
+        nsteps += 1
+
+        # ---- events inside the accepted step
+        th_ev = 2.0
+        if mode == STUCK:
+            g1 = abs(stuck_torque(P, ynew)) - Ts
+            if g1 > 0.0:
+                g0 = abs(stuck_torque(P, y)) - Ts
+                th_ev = _locate(EV_BREAK, P, tw, tT, mode, y, K, hh, 0.0, min(g0, 0.0), 1.0, g1, ytmp, dtmp)
+        else:
+            s = 1.0 if mode > 0 else -1.0
+            g1 = s * ynew[S_W1]
+            if g1 < 0.0:
+                g0 = s * y[S_W1]
+                th_ev = _locate(EV_ZERO, P, tw, tT, mode, y, K, hh, 0.0, max(g0, 0.0), 1.0, g1, ytmp, dtmp)
+            # extremum of Ω1 before the event (or the step end)
+            a0 = K[0, S_W1]
+            if th_ev <= 1.0:
+                th_end = th_ev
+                a1 = _event(EV_ACCEL, P, tw, tT, mode, y, K, hh, th_end, ytmp, dtmp)
+            else:
+                th_end = 1.0
+                a1 = K[6, S_W1]
+            if (a0 > 0.0 and a1 < 0.0) or (a0 < 0.0 and a1 > 0.0):
+                th_x = _locate(EV_ACCEL, P, tw, tT, mode, y, K, hh, 0.0, a0, th_end, a1, ytmp, dtmp)
+                _dense(y, K, hh, th_x, ytmp)
+                if a0 < 0.0:  # minimum
+                    run_min = min(run_min, ytmp[S_W1])
+                else:  # maximum: a return to the Poincaré section
+                    row = nsec % NB
+                    sec[row, 0] = t + th_x * hh
+                    sec[row, 1] = ytmp[S_W1]
+                    sec[row, 2] = ytmp[S_X]
+                    sec[row, 3] = ytmp[S_W2]
+                    sec[row, 4] = ytmp[S_E]
+                    sec[row, 5] = ytmp[S_PHI]
+                    sec[row, 6] = stuck_cum
+                    sec[row, 7] = run_min
+                    run_min = np.inf
+                    nsec += 1
+                    if nsec >= 4 and _decays_to_rest(sec, nsec):
+                        # a geometric decay of the oscillation towards steady rotation
+                        cur = (nsec - 1) % NB
+                        prv = (nsec - 2) % NB
+                        pp = (nsec - 3) % NB
+                        # Aitken limit of the peaks: the equilibrium speed
+                        e1 = sec[prv, 1] - sec[pp, 1]
+                        e2 = sec[cur, 1] - sec[prv, 1]
+                        wm = sec[cur, 1] - e2 * e2 / (e2 - e1) if e2 != e1 else sec[cur, 1]
+                        res[R_REGIME] = RG_STEADY
+                        res[R_PERIOD] = np.nan
+                        res[R_MAX] = wm
+                        res[R_MIN] = wm
+                        res[R_MEAN] = wm
+                        res[R_STICK] = 0.0
+                        res[R_TSTEADY] = sec[cur, 0]
+                        converged = True
+                        status = ST_CONVERGED
+                        if stop:
+                            t = t + th_x * hh
+                            y[:] = ytmp
+                            break
+                    elif nsec >= 2:
+                        cur = (nsec - 1) % NB
+                        for m in range(1, min(nsec - 1, MAXLAG) + 1):
+                            prv = (nsec - 1 - m) % NB
+                            if (abs(sec[cur, 1] - sec[prv, 1]) <= sstol * sc[S_W1]
+                                    and abs(sec[cur, 2] - sec[prv, 2]) <= sstol * sc[S_X]
+                                    and abs(sec[cur, 3] - sec[prv, 3]) <= sstol * sc[S_W2]
+                                    and abs(sec[cur, 4] - sec[prv, 4]) <= sstol * sc[S_E]):
+                                period = sec[cur, 0] - sec[prv, 0]
+                                mx = -np.inf
+                                mn = np.inf
+                                for q in range(m):
+                                    rr = (nsec - 1 - q) % NB
+                                    mx = max(mx, sec[rr, 1])
+                                    mn = min(mn, sec[rr, 7])
+                                stick = (sec[cur, 6] - sec[prv, 6]) / period
+                                res[R_PERIOD] = period
+                                res[R_MAX] = mx
+                                res[R_MIN] = mn
+                                res[R_MEAN] = (sec[cur, 5] - sec[prv, 5]) / period
+                                res[R_STICK] = stick
+                                res[R_TSTEADY] = sec[prv, 0]
+                                if stick > 0.0 or mn <= 0.0:
+                                    res[R_REGIME] = RG_STICK_SLIP
+                                else:
+                                    res[R_REGIME] = RG_OSCILLATING
+                                converged = True
+                                status = ST_CONVERGED
+                                break
+                        if converged and stop:
+                            # finish the step at the section point and leave
+                            _dense(y, K, hh, th_x, ytmp)
+                            while io < nout and out_t[io] <= t + th_x * hh:
+                                _dense(y, K, hh, (out_t[io] - t) / hh, ynew)
+                                _record_output(P, tw, tT, mode, ynew, io, out_y, out_tb, out_tt, out_mode)
+                                io += 1
+                            t = t + th_x * hh
+                            y[:] = ytmp
+                            break
+
+        # ---- dense output up to the event or the step end
+        th_lim = th_ev if th_ev <= 1.0 else 1.0
+        t_lim = t + th_lim * hh
+        while io < nout and (out_t[io] <= t_lim or (last and th_ev > 1.0)):
+            _dense(y, K, hh, min((out_t[io] - t) / hh, 1.0), ytmp)
+            _record_output(P, tw, tT, mode, ytmp, io, out_y, out_tb, out_tt, out_mode)
+            io += 1
+
+        if th_ev <= 1.0:
+            # recompute the state at the event by a step of exactly that length, then switch mode
+            hev = th_ev * hh
+            _step(P, tw, tT, mode, y, hev, K, yt, ynew)
+            if mode == STUCK:
+                stuck_cum += hev
+            t += hev
+            y[:] = ynew
+            if mode == STUCK:
+                mode = 1 if stuck_torque(P, y) > 0.0 else -1
+            else:
+                y[S_W1] = 0.0
+                run_min = min(run_min, 0.0)
+                tq = stuck_torque(P, y)
+                if abs(tq) <= Ts:
+                    mode = STUCK
+                else:
+                    mode = 1 if tq > 0.0 else -1
+            rhs(P, tw, tT, mode, y, K[0])
+            stat_since = -1.0
+            stat_checked = False
+            h = hh
+            continue
+
+        if mode == STUCK:
+            stuck_cum += hh
+        t += hh
+        for i in range(NS):
+            y[i] = ynew[i]
+            K[0, i] = K[6, i]
+        if err == 0.0:
+            h = 10.0 * hh
+        else:
+            h = hh * min(10.0, max(0.2, 0.9 * err ** -0.2))
+
+        # ---- stationarity: equilibrium in slip, or stuck for good
+        if (abs(K[0, S_W1]) * tau <= sstol * sc[S_W1] and abs(K[0, S_W2]) * tau <= sstol * sc[S_W2]
+                and abs(K[0, S_X]) * tau <= sstol * sc[S_X] and abs(K[0, S_E]) * tau <= sstol * sc[S_E]):
+            if stat_since < 0.0:
+                stat_since = t
+            elif t - stat_since >= settle and not stat_checked:
+                stat_checked = True
+                if mode == STUCK or equilibrium_is_stable(P, tw, tT, mode, y, sc):
+                    res[R_REGIME] = RG_STUCK if mode == STUCK else RG_STEADY
+                    res[R_PERIOD] = np.nan
+                    res[R_MAX] = y[S_W1]
+                    res[R_MIN] = y[S_W1]
+                    res[R_MEAN] = y[S_W1]
+                    res[R_STICK] = 1.0 if mode == STUCK else 0.0
+                    res[R_TSTEADY] = stat_since
+                    converged = True
+                    status = ST_CONVERGED
+                    if stop:
+                        break
+        else:
+            stat_since = -1.0
+            stat_checked = False
+
+    # outputs at t_end lost to rounding
+    while not (converged and stop) and io < nout and out_t[io] <= t_end * (1.0 + 1e-12) and t >= t_end:
+        _record_output(P, tw, tT, mode, y, io, out_y, out_tb, out_tt, out_mode)
+        io += 1
+
+    if status == ST_NOT_CONVERGED:
+        _summary_unconverged(sec, nsec, mode, y, t, stuck_cum, res)
+    res[R_STATUS] = status
+    res[R_T] = t
+    res[R_NSTEPS] = nsteps
+    res[R_MODE] = mode
+    for i in range(NS):
+        res[R_Y + i] = y[i]
+
+
+@njit(cache=True)
+def _decays_to_rest(sec, nsec):
+    """True if the last four peak-to-trough amplitudes of Ω1 shrink geometrically towards zero.
+
+    Amplitudes a_k = peak − preceding trough (no stick in between). With two consistent ratios
+    r = Δa_{k+1}/Δa_k in (0, 1), Aitken's Δ² limit of the sequence must vanish (< 1 % of the last
+    amplitude): a decaying oscillation about a stable equilibrium, not the approach to a limit cycle.
+    """
+    a = np.empty(4)
+    for q in range(4):
+        rr = (nsec - 4 + q) % NB
+        if not math.isfinite(sec[rr, 7]):
+            return False
+        a[q] = sec[rr, 1] - sec[rr, 7]
+    r0 = (nsec - 4) % NB
+    r3 = (nsec - 1) % NB
+    if sec[r3, 6] != sec[r0, 6]:
+        return False
+    d1 = a[1] - a[0]
+    d2 = a[2] - a[1]
+    d3 = a[3] - a[2]
+    if not (d1 < 0.0 and d2 < 0.0 and d3 < 0.0):
+        return False
+    q1 = d2 / d1
+    q2 = d3 / d2
+    if not (0.0 < q1 < 1.0 and 0.0 < q2 < 1.0 and abs(q1 - q2) <= 0.05 * q2):
+        return False
+    a_inf = a[3] - d3 * d3 / (d3 - d2)
+    return abs(a_inf) <= 0.01 * a[3]
+
+
+@njit(cache=True)
+def _summary_unconverged(sec, nsec, mode, y, t, stuck_cum, res):
+    """Best estimate over the last returns to the section when no steady state was recognised."""
+    if nsec >= 2:
+        n = min(nsec, NB // 2)
+        cur = (nsec - 1) % NB
+        old = (nsec - n) % NB
+        span = sec[cur, 0] - sec[old, 0]
+        mx = -np.inf
+        mn = np.inf
+        for q in range(n - 1):
+            rr = (nsec - 1 - q) % NB
+            mx = max(mx, sec[rr, 1])
+            mn = min(mn, sec[rr, 7])
+        stick = (sec[cur, 6] - sec[old, 6]) / span
+        res[R_MAX] = mx
+        res[R_MIN] = mn
+        res[R_MEAN] = (sec[cur, 5] - sec[old, 5]) / span
+        res[R_STICK] = stick
+        res[R_TSTEADY] = sec[old, 0]
+        if stick > 0.0 or mn <= 0.0:
+            res[R_REGIME] = RG_STICK_SLIP
+            res[R_PERIOD] = span / (n - 1)
+        else:
+            res[R_REGIME] = RG_OSCILLATING
+    else:
+        res[R_REGIME] = RG_STUCK if mode == STUCK else RG_STEADY
+        res[R_MAX] = y[S_W1]
+        res[R_MIN] = y[S_W1]
+        res[R_MEAN] = y[S_W1]
+        res[R_STICK] = 1.0 if mode == STUCK else 0.0
+        res[R_TSTEADY] = t
+
+
+@njit(parallel=True, cache=True)
+def run_batch(Pm, tw, tT, Y0, M0, t_end, Gm, R):
+    """Independent runs in parallel: point i from Y0[i] in mode M0[i]; summaries in R[i]."""
+    e1 = np.empty(0)
+    e2 = np.empty((0, NS))
+    for i in prange(Pm.shape[0]):
+        integrate(Pm[i], tw, tT, Y0[i], M0[i], t_end, Gm[i], e1, e2, e1, e1, e1, R[i])
+
+
+@njit(parallel=True, cache=True)
+def run_chains(Pm, tw, tT, Y0, M0, t_end, Gm, R):
+    """Continuation: chains c in parallel; along a chain, point j starts from point j−1's final state.
+
+    Pm (nc, nj, NP), Y0 (nc, nj, NS), M0 (nc, nj), Gm (nc, nj, NG), R (nc, nj, NR). The first point of
+    a chain, and any point after a failed one, starts from its own Y0/M0.
+    """
+    e1 = np.empty(0)
+    e2 = np.empty((0, NS))
+    for c in prange(Pm.shape[0]):
+        y0 = np.empty(NS)
+        for j in range(Pm.shape[1]):
+            m0 = M0[c, j]
+            y0[:] = Y0[c, j]
+            if j > 0 and R[c, j - 1, R_STATUS] <= ST_NOT_CONVERGED:
+                for i in range(NS):
+                    y0[i] = R[c, j - 1, R_Y + i]
+                y0[S_PHI] = 0.0
+                m0 = AUTO if R[c, j - 1, R_MODE] == STUCK else int(R[c, j - 1, R_MODE])
+                if int(Pm[c, j, I_TOP]) == TOP_SPEED:
+                    y0[S_W2] = Pm[c, j, I_W]
+            integrate(Pm[c, j], tw, tT, y0, m0, t_end, Gm[c, j], e1, e2, e1, e1, e1, R[c, j])

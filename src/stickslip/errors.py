@@ -1,0 +1,34 @@
+"""Errors raised for user mistakes.
+
+Every user error names the field (a config key, a channel, a CLI option) and the problem in one
+line. The CLI prints ``str(error)`` and exits with status 2, without a traceback.
+"""
+
+from __future__ import annotations
+
+import difflib
+
+__all__ = ["StickSlipError", "ConfigError", "DataError", "suggest"]
+
+
+class StickSlipError(ValueError):
+    """Base class of the errors a user can fix (bad input, not a bug)."""
+
+    def __init__(self, field: str, problem: str):
+        self.field = field
+        self.problem = problem
+        super().__init__(f"{field}: {problem}" if field else problem)
+
+
+class ConfigError(StickSlipError):
+    """A model or analysis configuration value is missing, malformed or unphysical."""
+
+
+class DataError(StickSlipError):
+    """A measured data file or channel map cannot be used as it is."""
+
+
+def suggest(name: str, choices) -> str:
+    """Return ``" (did you mean 'x'?)"`` for the nearest of ``choices``, or ``""``."""
+    close = difflib.get_close_matches(name, list(choices), n=1, cutoff=0.6)
+    return f" (did you mean '{close[0]}'?)" if close else ""

@@ -1,0 +1,135 @@
+"""Steady-state metrics of a run, simulated or measured (one definition for both).
+
+Definitions (over the steady part, or a given window):
+
+* ``regime``: ``"stuck"`` (the bit never turns), ``"stick-slip"`` (the bit stops, or reverses,
+  once per cycle or more), ``"steady"`` (constant rotation), ``"oscillating"`` (a periodic
+  oscillation that never stops the bit);
+* ``period`` (s): time between successive breakaways (NaN unless stick-slip);
+* ``bit_speed_max`` / ``bit_speed_min`` (rad/s): the cycle's extreme bit speeds, averaged over the
+  complete cycles in the window (for a periodic cycle: its maximum and minimum);
+* ``bit_speed_mean`` (rad/s): the time average over complete cycles;
+* ``stick_fraction``: the fraction of time the bit is stuck;
+* ``severity``: the stick-slip severity index ``(Ω_max − Ω_min) / (2 Ω_mean)`` — 0 for steady
+  rotation, about 1 for a cycle that stops the bit once per period, larger for violent cycles
+  (NaN when the bit does not turn).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["metrics", "severity", "sampled_metrics", "METRIC_KEYS"]
+
+METRIC_KEYS = ("regime", "period", "bit_speed_max", "bit_speed_min", "bit_speed_mean", "stick_fraction",
+               "severity")
+
+
+def severity(regime, w_max, w_min, w_mean) -> float:
+    """Stick-slip severity ``(Ω_max − Ω_min) / (2 Ω_mean)``; NaN when the bit does not turn."""
+    if regime == "stuck" or not (w_mean > 0):
+        return math.nan
+    if regime == "steady":
+        return 0.0
+    return (w_max - w_min) / (2.0 * w_mean)
+
+
+def metrics(ds, window=None) -> dict:
+    """Metrics of a simulated run (see module doc); keys as :data:`METRIC_KEYS`.
+
+    With ``window=None`` the steady part found by the integrator is used (exact event times and
+    extrema, transient discarded). With ``window=(t0, t1)`` (s) the samples in it are used.
+    """
+    if window is None and "steady_regime" in ds.attrs:
+        a = ds.attrs
+        return {
+            "regime": a["steady_regime"],
+            "period": float(a["steady_period"]),
+            "bit_speed_max": float(a["steady_bit_speed_max"]),
+            "bit_speed_min": float(a["steady_bit_speed_min"]),
+            "bit_speed_mean": float(a["steady_bit_speed_mean"]),
+            "stick_fraction": float(a["steady_stick_fraction"]),
+            "severity": float(a["steady_severity"]),
+        }
+    t = ds["time"].values
+    w = ds["bit_speed"].values
+    if "stuck" in ds:
+        stuck = ds["stuck"].values.astype(bool)
+    else:
+        tol = float(ds.attrs.get("stick_tolerance", 1e-3))
+        stuck = np.abs(w) <= tol
+    return sampled_metrics(t, w, stuck, window)
+
+
+def _runs(mask):
+    """(start, stop) index pairs of the True runs of a boolean array (stop exclusive)."""
+    m = np.concatenate([[False], mask, [False]]).astype(np.int8)
+    d = np.diff(m)
+    return np.flatnonzero(d == 1), np.flatnonzero(d == -1)
+
+
+def sampled_metrics(t, w, stuck, window=None, *, min_stick=0.0) -> dict:
+    """Metrics from samples: time t (s), bit speed w (rad/s, NaN = invalid), stuck mask.
+
+    ``window=None`` discards the first half of the record as transient. Stick phases shorter than
+    ``min_stick`` (s) are ignored (debouncing of measured data).
+    """
+    t = np.asarray(t, float)
+    w = np.asarray(w, float)
+    stuck = np.asarray(stuck, bool)
+    if window is None:
+        window = (t[0] + 0.5 * (t[-1] - t[0]), t[-1])
+    sel = (t >= window[0]) & (t <= window[1])
+    t, w, stuck = t[sel], w[sel], stuck[sel]
+    valid = np.isfinite(w)
+    stuck = stuck & valid
+    out = dict.fromkeys(METRIC_KEYS, math.nan)
+    if t.size < 3 or not valid.any():
+        out["regime"] = "unknown"
+        return out
+    starts, stops = _runs(stuck)
+    keep = (t[np.minimum(stops, t.size - 1)] - t[starts]) >= min_stick
+    starts, stops = starts[keep], stops[keep]
+    # breakaways: ends of stick phases followed by slip inside the window
+    breaks = stops[stops < t.size]
+    if stuck[valid].mean() >= 0.99 and breaks.size == 0:
+        out.update(regime="stuck", bit_speed_max=float(np.nanmax(w)), bit_speed_min=float(np.nanmin(w)),
+                   bit_speed_mean=float(np.nanmean(w)), stick_fraction=1.0)
+        return out
+    reversal = np.flatnonzero((w[:-1] > 0) & (w[1:] < 0)) + 1
+    if breaks.size >= 2 or (breaks.size < 2 and reversal.size >= 2 and starts.size == 0):
+        marks = breaks if breaks.size >= 2 else reversal
+        cyc = list(zip(marks[:-1], marks[1:]))
+        maxs = [np.nanmax(w[a:b]) for a, b in cyc]
+        mins = [np.nanmin(w[a:b]) for a, b in cyc]
+        a, b = marks[0], marks[-1]
+        span = t[b] - t[a]
+        wm = _time_mean(t[a:b + 1], w[a:b + 1])
+        out.update(regime="stick-slip", period=float(span / len(cyc)), bit_speed_max=float(np.mean(maxs)),
+                   bit_speed_min=float(min(0.0, np.mean(mins)) if breaks.size >= 2 else np.mean(mins)),
+                   bit_speed_mean=wm, stick_fraction=float(_time_mean(t[a:b + 1], stuck[a:b + 1].astype(float))))
+    else:
+        wm = _time_mean(t, w)
+        wmax, wmin = float(np.nanmax(w)), float(np.nanmin(w))
+        from scipy.signal import find_peaks
+
+        prom = 0.05 * abs(wm) if wm else 1e-9
+        peaks, _ = find_peaks(np.nan_to_num(w, nan=wm), prominence=prom)
+        if peaks.size >= 3:
+            troughs, _ = find_peaks(-np.nan_to_num(w, nan=wm), prominence=prom)
+            out.update(regime="oscillating", bit_speed_max=float(np.mean(w[peaks])),
+                       bit_speed_min=float(np.mean(w[troughs])) if troughs.size else wmin)
+        else:
+            out.update(regime="steady", bit_speed_max=wmax, bit_speed_min=wmin)
+        out.update(bit_speed_mean=wm, stick_fraction=float(_time_mean(t, stuck.astype(float))))
+    out["severity"] = severity(out["regime"], out["bit_speed_max"], out["bit_speed_min"], out["bit_speed_mean"])
+    return out
+
+
+def _time_mean(t, v):
+    ok = np.isfinite(v)
+    if ok.sum() < 2:
+        return float(np.nanmean(v)) if ok.any() else math.nan
+    return float(np.trapezoid(v[ok], t[ok]) / (t[ok][-1] - t[ok][0]))

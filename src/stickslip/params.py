@@ -1,0 +1,279 @@
+"""Frozen, validated parameter records (SI), built from geometry or given lumped.
+
+The paper's formulas (eq. 2–5), with its slips corrected (docs/physics.md):
+
+* ``I = π/32 (OD⁴ − ID⁴)`` — polar area moment of a tube (m⁴);
+* ``G = E / (2(1 + ν))`` — shear modulus (Pa);
+* ``k = G I_DP / L_DP`` — drill-pipe torsional stiffness (N·m/rad);
+* ``J1 = ρ_BHA I_BHA L_BHA`` — BHA mass moment of inertia (kg·m²);
+* ``C1 = Dr L_DP`` — mud damping at the bit (N·m·s/rad);
+* ``Cs = 2 ξ √(k J1)`` — structural damping (the paper prints ``2ξ√k J1``, which is not a damping).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass
+
+from .errors import ConfigError
+
+__all__ = [
+    "polar_moment", "shear_modulus", "Tube", "Coulomb", "Pavone", "Table", "DrillString", "TestRig",
+]
+
+TOP_MODES = ("torque", "speed", "pi")
+
+
+def polar_moment(outer_diameter: float, inner_diameter: float) -> float:
+    """Polar area moment of inertia of a tube, ``π/32 (OD⁴ − ID⁴)`` (m⁴); diameters in m."""
+    return math.pi / 32.0 * (outer_diameter**4 - inner_diameter**4)
+
+
+def shear_modulus(youngs_modulus: float, poisson_ratio: float) -> float:
+    """``G = E / (2 (1 + ν))`` (Pa) from Young's modulus (Pa) and Poisson's ratio."""
+    return youngs_modulus / (2.0 * (1.0 + poisson_ratio))
+
+
+def _positive(field, value, allow_zero=False):
+    ok = value >= 0.0 if allow_zero else value > 0.0
+    if not (math.isfinite(value) and ok):
+        raise ConfigError(field, f"must be {'non-negative' if allow_zero else 'positive'}, got {value:g}")
+
+
+@dataclass(frozen=True)
+class Tube:
+    """A tubular section: length (m), outer/inner diameter (m), density (kg/m³; only needed for inertia)."""
+
+    length: float
+    outer_diameter: float
+    inner_diameter: float
+    density: float = math.nan
+    section: str = "tube"
+
+    def __post_init__(self):
+        for name in ("length", "outer_diameter"):
+            _positive(f"{self.section}.{name}", getattr(self, name))
+        if not math.isnan(self.density):
+            _positive(f"{self.section}.density", self.density)
+        _positive(f"{self.section}.inner_diameter", self.inner_diameter, allow_zero=True)
+        if self.inner_diameter >= self.outer_diameter:
+            raise ConfigError(
+                f"{self.section}.inner_diameter",
+                f"must be smaller than outer_diameter ({self.inner_diameter:g} m >= {self.outer_diameter:g} m)",
+            )
+
+    @property
+    def polar_moment(self) -> float:
+        """π/32 (OD⁴ − ID⁴) (m⁴)."""
+        return polar_moment(self.outer_diameter, self.inner_diameter)
+
+    def torsional_stiffness(self, shear_modulus: float) -> float:
+        """G I / L (N·m/rad), the paper's eq. 4, for shear modulus G (Pa)."""
+        return shear_modulus * self.polar_moment / self.length
+
+    @property
+    def rotary_inertia(self) -> float:
+        """ρ I L (kg·m²), the paper's eq. 2."""
+        return self.density * self.polar_moment * self.length
+
+
+@dataclass(frozen=True)
+class Coulomb:
+    """The paper's modified Coulomb law: static limit ``static_torque`` ≥ sliding ``dynamic_torque`` (N·m)."""
+
+    static_torque: float
+    dynamic_torque: float
+
+    def __post_init__(self):
+        _positive("friction.static_torque", self.static_torque)
+        _positive("friction.dynamic_torque", self.dynamic_torque, allow_zero=True)
+        if self.static_torque < self.dynamic_torque:
+            raise ConfigError(
+                "friction.static_torque",
+                f"must not be below dynamic_torque ({self.static_torque:g} < {self.dynamic_torque:g} N·m)",
+            )
+
+    def torque(self, speed):
+        """Sliding torque magnitude (N·m) at |bit speed| (rad/s)."""
+        import numpy as np
+
+        return np.full_like(np.asarray(speed, dtype=float), self.dynamic_torque)
+
+
+@dataclass(frozen=True)
+class Pavone:
+    """Pavone & Desplans (1994): ``TOB = WOB·R·(μc + (μs − μc) exp(−γ|Ω|))``.
+
+    wob (N), radius (m), static and dynamic coefficients (–), decay γ (s/rad).
+    """
+
+    wob: float
+    radius: float
+    static_coefficient: float
+    dynamic_coefficient: float
+    decay: float
+
+    def __post_init__(self):
+        _positive("bit.wob", self.wob, allow_zero=True)
+        _positive("bit.radius", self.radius)
+        _positive("friction.static_coefficient", self.static_coefficient)
+        _positive("friction.dynamic_coefficient", self.dynamic_coefficient, allow_zero=True)
+        _positive("friction.decay", self.decay, allow_zero=True)
+        if self.static_coefficient < self.dynamic_coefficient:
+            raise ConfigError(
+                "friction.static_coefficient",
+                f"must not be below dynamic_coefficient ({self.static_coefficient:g} < {self.dynamic_coefficient:g})",
+            )
+
+    @property
+    def static_torque(self) -> float:
+        return self.wob * self.radius * self.static_coefficient
+
+    def torque(self, speed):
+        import numpy as np
+
+        w = np.abs(np.asarray(speed, dtype=float))
+        mu = self.dynamic_coefficient + (self.static_coefficient - self.dynamic_coefficient) * np.exp(-self.decay * w)
+        return self.wob * self.radius * mu
+
+
+@dataclass(frozen=True)
+class Table:
+    """Speed–torque look-up table (speeds rad/s ascending from 0, torques N·m), linear, flat beyond."""
+
+    speeds: tuple
+    torques: tuple
+    static_torque: float
+
+    def __post_init__(self):
+        import numpy as np
+
+        w, T = np.asarray(self.speeds, float), np.asarray(self.torques, float)
+        if w.ndim != 1 or w.size < 2 or w.size != T.size:
+            raise ConfigError("friction.speeds", "needs at least two entries, as many as friction.torques")
+        if w[0] != 0.0 or np.any(np.diff(w) <= 0):
+            raise ConfigError("friction.speeds", "must start at 0 and increase strictly")
+        if np.any(T < 0) or not np.all(np.isfinite(T)):
+            raise ConfigError("friction.torques", "must be finite and non-negative")
+        if self.static_torque < T[0]:
+            raise ConfigError(
+                "friction.static_torque", f"must not be below the table's torque at zero speed ({T[0]:g} N·m)"
+            )
+
+    def torque(self, speed):
+        import numpy as np
+
+        return np.interp(np.abs(np.asarray(speed, dtype=float)), self.speeds, self.torques)
+
+
+def _check_friction(friction):
+    if not isinstance(friction, (Coulomb, Pavone, Table)):
+        raise ConfigError("friction.law", f"unknown friction object {friction!r}")
+
+
+@dataclass(frozen=True)
+class DrillString:
+    """Lumped 2-DOF torsional drill string (paper eq. 1), SI.
+
+    bit_inertia J1 (kg·m²), top_inertia J2 (kg·m²), stiffness k (N·m/rad), bit_damping C1,
+    string_damping Cs, top_damping C2 (N·m·s/rad); top_mode "torque" | "speed" | "pi";
+    surface_torque (N·m), surface_speed (rad/s), kp (N·m·s/rad), ki (N·m/rad); friction law;
+    stiffness_ratio K_DP/K_BHA (NaN unless built from geometry).
+    """
+
+    bit_inertia: float
+    top_inertia: float
+    stiffness: float
+    friction: object
+    bit_damping: float = 0.0
+    string_damping: float = 0.0
+    top_damping: float = 0.0
+    top_mode: str = "speed"
+    surface_torque: float = 0.0
+    surface_speed: float = 0.0
+    kp: float = 0.0
+    ki: float = 0.0
+    stiffness_ratio: float = math.nan
+
+    model = "drill_string"
+
+    def __post_init__(self):
+        _positive("bit_inertia", self.bit_inertia)
+        _positive("stiffness", self.stiffness)
+        for field, name in (("damping.bit", "bit_damping"), ("damping.string", "string_damping"),
+                            ("damping.top", "top_damping")):
+            _positive(field, getattr(self, name), allow_zero=True)
+        if self.top_mode not in TOP_MODES:
+            raise ConfigError("top_drive.mode", f"must be one of {', '.join(TOP_MODES)}, got {self.top_mode!r}")
+        if self.top_mode != "speed":
+            _positive("top_drive.inertia", self.top_inertia)
+        if self.top_mode == "pi" and (self.kp < 0 or self.ki <= 0):
+            raise ConfigError("top_drive.ki", "PI mode needs kp >= 0 and ki > 0")
+        _check_friction(self.friction)
+
+    @classmethod
+    def from_geometry(cls, pipe: Tube, bha: Tube, *, youngs_modulus: float, poisson_ratio: float,
+                      mud_damping_factor: float = 0.0, structural_damping_ratio: float = 0.0, **kw):
+        """Build from drill-pipe and BHA geometry (paper eq. 2–5) and material (E in Pa, ν).
+
+        ``mud_damping_factor`` Dr (N·s/rad, per metre of pipe) gives ``C1 = Dr L_DP``;
+        ``structural_damping_ratio`` ξ gives ``Cs = 2ξ√(k J1)``. Other keywords go to the constructor.
+        """
+        _positive("drill_pipe.youngs_modulus", youngs_modulus)
+        if not -1.0 < poisson_ratio < 0.5:
+            raise ConfigError("drill_pipe.poisson_ratio", f"must lie in (-1, 0.5), got {poisson_ratio:g}")
+        G = shear_modulus(youngs_modulus, poisson_ratio)
+        k = pipe.torsional_stiffness(G)
+        k_bha = bha.torsional_stiffness(G)
+        J1 = bha.rotary_inertia
+        kw.setdefault("bit_damping", mud_damping_factor * pipe.length)
+        kw.setdefault("string_damping", 2.0 * structural_damping_ratio * math.sqrt(k * J1))
+        kw.setdefault("stiffness", k)
+        kw.setdefault("bit_inertia", J1)
+        return cls(stiffness_ratio=k / k_bha, **kw)
+
+
+@dataclass(frozen=True)
+class TestRig:
+    """Laboratory rig (paper eq. 8–9): rotor on a low-stiffness string driven by a DC motor, SI.
+
+    bit_inertia: rotor 1 (kg·m²); top_inertia: motor Jm (kg·m²); stiffness (N·m/rad);
+    string_damping (N·m·s/rad); bit_damping: rotor bearings (N·m·s/rad); top_damping: motor Cm
+    (N·m·s/rad); resistance R (Ω); inductance L (H); voltage_constant ke (V·s/rad);
+    torque_constant kT (N·m/A); friction_torque Tf (N·m, a constant load as in eq. 8); voltage V (V).
+    """
+
+    bit_inertia: float
+    top_inertia: float
+    stiffness: float
+    friction: object
+    resistance: float
+    inductance: float
+    voltage_constant: float
+    torque_constant: float
+    voltage: float
+    friction_torque: float = 0.0
+    string_damping: float = 0.0
+    bit_damping: float = 0.0
+    top_damping: float = 0.0
+    stiffness_ratio: float = math.nan
+
+    model = "test_rig"
+    __test__ = False  # not a pytest class
+
+    def __post_init__(self):
+        for field, name in (("rotor.inertia", "bit_inertia"), ("motor.inertia", "top_inertia"),
+                            ("string.stiffness", "stiffness"), ("motor.resistance", "resistance"),
+                            ("motor.inductance", "inductance"), ("motor.voltage_constant", "voltage_constant"),
+                            ("motor.torque_constant", "torque_constant")):
+            _positive(field, getattr(self, name))
+        for field, name in (("string.damping", "string_damping"), ("rotor.damping", "bit_damping"),
+                            ("motor.damping", "top_damping"), ("motor.friction_torque", "friction_torque")):
+            _positive(field, getattr(self, name), allow_zero=True)
+        _check_friction(self.friction)
+
+
+def replace(params, **changes):
+    """``dataclasses.replace`` for parameter records (re-validated)."""
+    return dataclasses.replace(params, **changes)

@@ -1,0 +1,92 @@
+"""Units at the edges: parse ``"139.7 mm"`` / ``"60 rpm"`` with pint and return SI floats.
+
+Inside the package every quantity is a plain float in SI (m, kg, s, rad, N, N·m, A, V, Ω, H).
+A bare number in an input file means SI. Angles are radians, so ``"60 rpm"`` becomes 2π rad/s.
+"""
+
+from __future__ import annotations
+
+import functools
+import math
+
+from .errors import ConfigError
+
+__all__ = ["to_si", "registry", "DIMENSIONS"]
+
+#: expected dimension name -> pint unit whose SI magnitude we return
+DIMENSIONS = {
+    "length": "m",
+    "mass": "kg",
+    "time": "s",
+    "density": "kg/m**3",
+    "pressure": "Pa",
+    "force": "N",
+    "torque": "N*m",
+    "stiffness": "N*m/rad",
+    "inertia": "kg*m**2",
+    "angular_speed": "rad/s",
+    "angle": "rad",
+    "rotational_damping": "N*m*s/rad",
+    "damping_per_length": "N*s/rad",
+    "inverse_angular_speed": "s/rad",
+    "resistance": "ohm",
+    "inductance": "H",
+    "voltage": "V",
+    "current": "A",
+    "voltage_constant": "V*s/rad",
+    "torque_constant": "N*m/A",
+    "gain_torque_per_speed": "N*m*s/rad",
+    "gain_torque_per_angle": "N*m/rad",
+    "dimensionless": "",
+}
+
+
+@functools.lru_cache(maxsize=None)
+def registry():
+    """The package's pint UnitRegistry (created on first use, not at import)."""
+    import pint
+
+    ureg = pint.UnitRegistry()
+    # counts of an encoder are handled by the channel map; nothing else to add here
+    return ureg
+
+
+def to_si(value, dimension: str, field: str) -> float:
+    """Convert a number or a unit string to a float in the SI unit of ``dimension``.
+
+    Parameters
+    ----------
+    value : float, int or str
+        A bare number (taken as SI) or a string such as ``"139.7 mm"``.
+    dimension : str
+        A key of :data:`DIMENSIONS`.
+    field : str
+        The config key, used in the error message.
+    """
+    target = DIMENSIONS[dimension]
+    if isinstance(value, bool):
+        raise ConfigError(field, f"expected a number or a quantity string, got {value!r}")
+    if isinstance(value, (int, float)):
+        out = float(value)
+    elif isinstance(value, str):
+        import pint
+
+        ureg = registry()
+        try:
+            q = ureg.Quantity(value.strip())
+        except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError) as exc:
+            raise ConfigError(field, f"cannot read {value!r} as a quantity ({exc})") from None
+        except Exception as exc:  # tokenizer errors and the like
+            raise ConfigError(field, f"cannot read {value!r} as a quantity ({exc})") from None
+        try:
+            out = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
+        except pint.errors.DimensionalityError:
+            want = target or "dimensionless"
+            raise ConfigError(
+                field, f"{value!r} has units of {q.units:~P} (dimension {q.dimensionality}), expected {want}"
+            ) from None
+    else:
+        raise ConfigError(field, f"expected a number or a quantity string, got {type(value).__name__}")
+    if not math.isfinite(out):
+        raise ConfigError(field, f"must be finite, got {value!r}")
+    return out
