@@ -193,7 +193,12 @@ class ChannelMap:
 
     def to_json(self) -> str:
         """The map as given, as a JSON string (netCDF attributes must be strings)."""
-        return json.dumps(self.raw, sort_keys=True)
+        return json.dumps(self.raw, sort_keys=True, default=_json_default)
+
+
+def _json_default(value):
+    """numpy scalars and arrays (from a hand-built dict map) as plain JSON values."""
+    return value.tolist() if hasattr(value, "tolist") else str(value)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -297,7 +302,8 @@ def _parse_channel(key: str, entry) -> Channel:
 def _positive_or_none(value, fld: str) -> float | None:
     if value is None:
         return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) or value <= 0:
+    numeric = isinstance(value, (int, float)) and not isinstance(value, bool)
+    if not numeric or not math.isfinite(value) or value <= 0:
         raise DataError(fld, f"expected a positive number, got {value!r}")
     return float(value)
 
@@ -310,7 +316,7 @@ def _parse_sample_rate(value) -> float | None:
     elif isinstance(value, (int, float)) and not isinstance(value, bool):
         rate = float(value)
     else:
-        raise DataError("sample_rate", f"expected a number in Hz or a string such as '1 kHz', got {value!r}")
+        raise DataError("sample_rate", f"expected a number (Hz) or a string such as '1 kHz', got {value!r}")
     if not math.isfinite(rate) or rate <= 0:
         raise DataError("sample_rate", f"must be positive, got {value!r}")
     return rate
@@ -444,8 +450,7 @@ def unit_scale(unit: str, dimension: str, fld: str, counts_per_rev: float | None
     from ..units import DIMENSIONS, registry
 
     ureg = registry()
-    unit_fld = f"{fld}.unit"
-    root = _parse_quantity(unit, unit_fld).to_root_units()
+    root = _parse_quantity(unit, fld).to_root_units()
     exponents = dict(root.units._units)
     magnitude = float(root.magnitude)
     count_exp = exponents.pop("count", 0)
@@ -457,7 +462,8 @@ def unit_scale(unit: str, dimension: str, fld: str, counts_per_rev: float | None
     target = ureg.Quantity(DIMENSIONS[dimension] or "1").to_root_units()
     want = dict(target.units._units)
     if exponents != want:
-        raise DataError(unit_fld, f"unit {unit!r} {_describe(exponents, ureg)}, expected {_article(dimension)}")
+        what = _describe(exponents, ureg)
+        raise DataError(fld, f"unit {unit!r} {what}, expected {_article(dimension)}")
     return magnitude / float(target.magnitude)
 
 

@@ -69,9 +69,12 @@ def read_measurement(path, channels):
         and ``long_name`` attributes and a boolean ``<name>_valid``. When an angle is mapped and
         its speed is not, the speed is derived from the angle with a Savitzky–Golay derivative
         (:func:`derive_speed`; default window 21 ms, polynomial order 2, configurable with
-        ``[speed_filter]`` in the map). Attributes: ``source``, ``format``, ``channel_map``
-        (JSON), ``sample_rate`` (Hz), ``quality`` and the ``quality_*`` counts,
-        ``dropout_detector`` and, if a speed was derived, ``speed_filter``.
+        ``[speed_filter]`` in the map). The variables listed in ``[dropouts] channels``
+        (default: both speeds) are screened by :func:`detect_dropouts`; flagged samples are NaN.
+        Attributes: ``source``, ``format``, ``channel_map`` (JSON), ``sample_rate`` (Hz),
+        ``quality`` (readable summary), ``quality_<name>_nan`` for every variable,
+        ``quality_<name>_dropouts`` for the screened ones, ``dropout_detector`` and, if a speed
+        was derived, ``speed_filter``.
 
     Raises
     ------
@@ -80,8 +83,6 @@ def read_measurement(path, channels):
         suggestion), channels of different lengths, time that is not finite or not strictly
         increasing (with the first offending index), or a derived speed on non-uniform time.
     """
-    import xarray as xr
-
     cmap = load_channel_map(channels)
     path = Path(path)
     raw = _read_raw(path, cmap)
@@ -89,26 +90,28 @@ def read_measurement(path, channels):
     time = _time_axis(raw, cmap, n)
     sample_rate = float(f"{1.0 / float(np.median(np.diff(time))):.12g}")
     variables, notes = _convert(raw.columns, cmap, time, sample_rate)
-    quality = _screen(variables, cmap.dropouts, sample_rate)
-
-    data_vars = {}
-    for key, (values, attrs) in variables.items():
-        data_vars[key] = ("time", values, attrs)
-        data_vars[f"{key}_valid"] = (
-            "time",
-            np.isfinite(values),
-            {"long_name": f"{key} sample is valid (finite and not a dropout)"},
-        )
     attrs = {
         "source": str(path),
         "format": raw.format,
         "channel_map": cmap.to_json(),
         "sample_rate": sample_rate,
-        **quality,
-        "dropout_detector": _describe_detector(cmap.dropouts, cmap.dropouts.channels),
+        **_screen(variables, cmap.dropouts, sample_rate),
+        "dropout_detector": _describe_detector(cmap.dropouts),
     }
     if notes:
         attrs["speed_filter"] = "; ".join(notes)
+    return _dataset(time, variables, attrs)
+
+
+def _dataset(time, variables: dict, attrs: dict):
+    """Assemble the dataset: each variable followed by its boolean ``<name>_valid``."""
+    import xarray as xr
+
+    data_vars = {}
+    for key, (values, var_attrs) in variables.items():
+        data_vars[key] = ("time", values, var_attrs)
+        valid_attrs = {"long_name": f"{key} sample is valid (finite and not a dropout)"}
+        data_vars[f"{key}_valid"] = ("time", np.isfinite(values), valid_attrs)
     coords = {"time": ("time", time, {"units": "s", "long_name": "time"})}
     return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 
@@ -212,7 +215,8 @@ def _read_raw(path: Path, cmap: ChannelMap) -> _Raw:
     fmt = FORMATS.get(path.suffix.lower())
     if fmt is None:
         known = ", ".join(FORMATS)
-        raise DataError("file", f"unknown format {path.suffix or '(no extension)'!r} of {path.name}; expected {known}")
+        suffix = path.suffix or "(no extension)"
+        raise DataError("file", f"unknown format {suffix!r} of {path.name}; expected {known}")
     if not path.is_file():
         raise DataError("file", f"no such file: {path}")
     return {"mat": _read_mat, "csv": _read_csv, "tdms": _read_tdms}[fmt](path, cmap)
@@ -313,7 +317,8 @@ def _read_tdms(path: Path, cmap: ChannelMap) -> _Raw:
     groups = {g.name: g for g in tdms.groups()}
     if cmap.tdms_group is not None and cmap.tdms_group not in groups:
         hint = suggest(cmap.tdms_group, groups)
-        raise DataError("tdms.group", f"no group {cmap.tdms_group!r} in {path.name}{hint}; groups: {_listing(groups)}")
+        problem = f"no group {cmap.tdms_group!r} in {path.name}{hint}; groups: {_listing(groups)}"
+        raise DataError("tdms.group", problem)
     search = [groups[cmap.tdms_group]] if cmap.tdms_group is not None else list(groups.values())
     columns, steps, starts = {}, {}, {}
     for key, ch in cmap.channels.items():
@@ -330,7 +335,8 @@ def _tdms_channel(groups: list, key: str, name: str, path: Path):
     found = [g[name] for g in groups if name in [c.name for c in g.channels()]]
     if len(found) > 1:
         where = ", ".join(repr(g.name) for g in groups if name in [c.name for c in g.channels()])
-        raise DataError(f"channels.{key}", f"channel {name!r} is in several groups ({where}); set [tdms] group")
+        problem = f"channel {name!r} is in several groups ({where}); set [tdms] group"
+        raise DataError(f"channels.{key}", problem)
     if not found:
         available = [c.name for g in groups for c in g.channels()]
         _lookup({n: None for n in available}, key, name, path, "channel")
@@ -345,10 +351,11 @@ def _common_increment(steps: dict, starts: dict):
         if not math.isclose(step, first, rel_tol=1e-9):
             raise DataError(
                 f"channels.{key}",
-                f"wf_increment {step:g} s differs from channels.{first_key} ({first:g} s); channels must share one time base",
+                f"wf_increment {step:g} s differs from channels.{first_key} ({first:g} s); "
+                "channels must share one time base",
             )
     if not (math.isfinite(first) and first > 0):
-        raise DataError(f"channels.{first_key}", f"wf_increment must be a positive time step, got {first!r}")
+        raise DataError(f"channels.{first_key}", f"wf_increment must be a positive step, got {first!r}")
     return first, starts[first_key]
 
 
@@ -356,7 +363,8 @@ def _lookup(available: dict, key: str, name: str, path: Path, kind: str):
     if name in available:
         return available[name]
     hint = suggest(name, available)
-    raise DataError(f"channels.{key}", f"no {kind} {name!r} in {path.name}{hint}; available: {_listing(available)}")
+    problem = f"no {kind} {name!r} in {path.name}{hint}; available: {_listing(available)}"
+    raise DataError(f"channels.{key}", problem)
 
 
 def _listing(names, limit: int = 12) -> str:
@@ -514,12 +522,13 @@ def _screen(variables: dict, settings: DropoutSettings, sample_rate: float) -> d
     return attrs
 
 
-def _describe_detector(settings: DropoutSettings, screened) -> str:
+def _describe_detector(settings: DropoutSettings) -> str:
     return (
         f"Hampel-style: |x - rolling median({settings.window:g} s)| > "
         f"max({settings.threshold:g} * 1.4826 * MAD, {settings.floor:g} * robust range), "
         f"grown over same-sign samples above {settings.grow:g} * threshold, "
-        f"{_DROPOUT_PASSES} passes; flagged samples set to NaN; screened: {', '.join(screened) or 'none'}"
+        f"{_DROPOUT_PASSES} passes; flagged samples set to NaN; "
+        f"screened: {', '.join(settings.channels) or 'none'}"
     )
 
 

@@ -99,9 +99,14 @@ def synthesize(
     xarray.Dataset
         The measured-looking signals in SI with ``units`` attributes; ``attrs`` record the
         synthesis settings.
-    """
-    import xarray as xr
 
+    Raises
+    ------
+    DataError
+        If ``ds`` has no usable time or signals, or a dropout channel is missing.
+    ConfigError
+        If a noise, depth or width argument is not a quantity of the right dimension.
+    """
     from ..units import to_si
 
     rng = np.random.default_rng(seed)
@@ -111,7 +116,8 @@ def synthesize(
     if wob is not None:
         signals["wob"] = np.full(time.size, to_si(wob, "force", "wob"))
     if not signals:
-        raise DataError("ds", f"no measurable variables; expected some of {', '.join(k for k in CHANNELS if k != 'time')}")
+        expected = ", ".join(k for k in CHANNELS if k != "time")
+        raise DataError("ds", f"no measurable variables; expected some of {expected}")
 
     noise = {
         "speed": to_si(speed_noise, "angular_speed", "speed_noise"),
@@ -130,13 +136,7 @@ def synthesize(
     )
 
     _quantise_angles(signals, counts_per_rev)
-    data_vars = {}
-    for key in CHANNELS:
-        if key in signals:
-            data_vars[key] = ("time", signals[key], _var_attrs(key, counts_per_rev))
-    for key, (mask, events) in injected.items():
-        data_vars[f"{key}_dropout"] = ("time", mask, {"long_name": f"injected {key} dropout", "events": events})
-    attrs = {
+    settings = {
         "synthetic": "stickslip.experiment.synthetic.synthesize",
         "sample_rate": float(sample_rate),
         "counts_per_rev": float(counts_per_rev) if counts_per_rev else 0.0,
@@ -146,7 +146,21 @@ def synthesize(
         "dropout_rate": float(dropout_rate),
         "seed": int(seed),
     }
-    return xr.Dataset(data_vars, coords={"time": ("time", time, {"units": "s", "long_name": "time"})}, attrs=attrs)
+    return _dataset(time, signals, injected, counts_per_rev, settings)
+
+
+def _dataset(time, signals: dict, injected: dict, counts_per_rev, attrs: dict):
+    """Assemble the output dataset: signals in CHANNELS order, then the injected-dropout masks."""
+    import xarray as xr
+
+    data_vars = {}
+    for key in CHANNELS:
+        if key in signals:
+            data_vars[key] = ("time", signals[key], _var_attrs(key, counts_per_rev))
+    for key, (mask, events) in injected.items():
+        data_vars[f"{key}_dropout"] = ("time", mask, {"long_name": f"injected {key} dropout", "events": events})
+    coords = {"time": ("time", time, {"units": "s", "long_name": "time"})}
+    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
 
 
 def _source_time(ds):
@@ -154,7 +168,7 @@ def _source_time(ds):
         raise DataError("ds.time", "the dataset needs a 'time' coordinate (s)")
     time = np.asarray(ds["time"].values, dtype=float)
     if time.ndim != 1 or time.size < 2 or not np.all(np.isfinite(time)) or np.any(np.diff(time) <= 0):
-        raise DataError("ds.time", "time must be a finite, strictly increasing vector of at least 2 samples")
+        raise DataError("ds.time", "must be a finite, strictly increasing vector of at least 2 samples")
     return time
 
 
@@ -182,7 +196,8 @@ def _resampled_signals(ds, source, time) -> dict:
 
 def _add_noise(signals: dict, noise: dict, rng) -> None:
     """Add white Gaussian noise in place: ``noise`` has the speed, torque and wob sigmas (SI)."""
-    sigmas = {**dict.fromkeys(_SPEEDS, noise["speed"]), **dict.fromkeys(_TORQUES, noise["torque"]), "wob": noise["wob"]}
+    sigmas = {"wob": noise["wob"], **dict.fromkeys(_SPEEDS, noise["speed"])}
+    sigmas.update(dict.fromkeys(_TORQUES, noise["torque"]))
     for key, values in signals.items():
         if sigmas.get(key):
             values += rng.normal(0.0, sigmas[key], values.size)
@@ -211,7 +226,8 @@ def _add_dropouts(signals: dict, channels, *, rate, depth, width, sample_rate, r
 
 def _dropout_centres(n: int, per_sample: float, half: int, rng) -> list:
     """Poisson-drawn dip centres, away from the ends and at least 4 half-widths apart."""
-    candidates = np.sort(rng.choice(np.arange(half, n - half), size=min(rng.poisson(per_sample * n), n - 2 * half), replace=False))
+    count = min(rng.poisson(per_sample * n), n - 2 * half)
+    candidates = np.sort(rng.choice(np.arange(half, n - half), size=count, replace=False))
     kept = []
     for c in candidates:
         if not kept or c - kept[-1] > 4 * half:
@@ -292,7 +308,7 @@ def write_measurement(
     path = Path(path)
     fmt = format or FORMATS.get(path.suffix.lower())
     if fmt not in ("mat", "csv", "tdms"):
-        raise DataError("format", f"cannot tell the format of {path.name}; use .mat, .csv or .tdms or pass format=")
+        raise DataError("format", f"cannot tell the format of {path.name}; use .mat, .csv, .tdms or format=")
     time = _source_time(ds)
     keys = _variables_to_write(ds, variables)
     with_time = (fmt != "tdms") if time_channel is None else bool(time_channel)
@@ -323,7 +339,8 @@ def _variables_to_write(ds, variables) -> list:
         return present
     for key in variables:
         if key not in present:
-            raise DataError("variables", f"{key!r} is not a channel variable of the dataset (have: {', '.join(present)})")
+            have = ", ".join(present)
+            raise DataError("variables", f"{key!r} is not a channel variable of the dataset (have: {have})")
     return [k for k in CHANNELS if k in variables]
 
 

@@ -1,0 +1,1 @@
+"""Plotting: thin functions over result datasets (matplotlib imported inside them)."""

@@ -1,0 +1,117 @@
+"""Plots of one run: time series, phase portrait (limit cycle), friction torque vs bit speed.
+
+Axes in engineer's units: rpm for speeds, kN·m (drill string) or N·m (rig) for torques.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+RPM = 30.0 / math.pi
+
+__all__ = ["plot_timeseries", "plot_phase", "plot_friction", "plot_run", "torque_unit"]
+
+
+def torque_unit(ds):
+    """(scale, label) for torques: kN·m for a drill string, N·m for the rig."""
+    return (1e-3, "kN·m") if ds.attrs.get("model") == "drill_string" else (1.0, "N·m")
+
+
+def _title(ds, what):
+    m = ds.attrs.get("steady_regime")
+    extra = f" — {m}" if m else ""
+    if m == "stick-slip":
+        extra += f", period {ds.attrs['steady_period']:.3g} s"
+    return f"{what}{extra}"
+
+
+def plot_timeseries(ds, *, ax=None, window=None):
+    """Bit and top speed (rpm) and bit and surface torque against time; returns the figure."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, ax = plt.subplots(2, 1, figsize=(9, 5.5), sharex=True, constrained_layout=True)
+    else:
+        fig = ax[0].figure
+    d = ds if window is None else ds.sel(time=slice(*window))
+    t = d.time.values
+    s, unit = torque_unit(ds)
+    ax[0].plot(t, d.bit_speed * RPM, lw=1.0, label="bit speed Ω1")
+    ax[0].plot(t, d.top_speed * RPM, lw=1.0, label="top speed Ω2")
+    if "stuck" in d and int(d.stuck.sum()) > 0:
+        ax[0].fill_between(t, 0, 1, where=d.stuck.values > 0, transform=ax[0].get_xaxis_transform(),
+                           color="0.85", lw=0, label="bit stuck")
+    ax[0].set_ylabel("speed (rpm)")
+    ax[0].legend(loc="upper right", fontsize=8, ncol=3)
+    ax[0].set_title(_title(ds, "Time series"))
+    ax[1].plot(t, d.bit_torque * s, lw=1.0, label="torque on bit")
+    if "surface_torque" in d:
+        ax[1].plot(t, d.surface_torque * s, lw=1.0, label="surface torque" if ds.attrs.get("model") == "drill_string" else "motor torque kT·i")
+    ax[1].set_ylabel(f"torque ({unit})")
+    ax[1].set_xlabel("time (s)")
+    ax[1].legend(loc="upper right", fontsize=8)
+    for a in ax:
+        a.grid(alpha=0.3)
+    return fig
+
+
+def plot_phase(ds, *, ax=None, steady_only=True):
+    """Phase portrait: bit speed (rpm) against twist φ2 − φ1 (rad); the limit cycle in bold."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
+    else:
+        fig = ax.figure
+    t0 = float(ds.attrs.get("steady_start", math.nan))
+    ax.plot(ds.twist, ds.bit_speed * RPM, lw=0.6, color="0.6", label="transient")
+    if steady_only and math.isfinite(t0):
+        tail = ds.sel(time=slice(t0, None))
+        ax.plot(tail.twist, tail.bit_speed * RPM, lw=1.6, color="C3", label="steady state (limit cycle)")
+    ax.set_xlabel("twist φ2 − φ1 (rad)")
+    ax.set_ylabel("bit speed (rpm)")
+    ax.set_title(_title(ds, "Phase portrait"))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_friction(ds, *, ax=None):
+    """Friction torque on the bit against bit speed, as the run visits it (the law and the stick)."""
+    import matplotlib.pyplot as plt
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6, 4.5), constrained_layout=True)
+    else:
+        fig = ax.figure
+    s, unit = torque_unit(ds)
+    ax.plot(ds.bit_speed * RPM, ds.bit_torque * s, ".", ms=1.5, color="C0", label="run")
+    if "static_torque" in ds.attrs:
+        Ts = ds.attrs["static_torque"] * s
+        ax.axhline(Ts, color="C3", ls="--", lw=1, label=f"static limit {Ts:.3g} {unit}")
+    ax.set_xlabel("bit speed (rpm)")
+    ax.set_ylabel(f"friction torque ({unit})")
+    ax.set_title("Friction torque vs bit speed")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    return fig
+
+
+def plot_run(ds, prefix) -> list[Path]:
+    """Write PREFIX_timeseries.png, PREFIX_phase.png and PREFIX_friction.png; return the paths."""
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    prefix = Path(prefix)
+    prefix.parent.mkdir(parents=True, exist_ok=True)
+    out = []
+    for name, fn in (("timeseries", plot_timeseries), ("phase", plot_phase), ("friction", plot_friction)):
+        fig = fn(ds)
+        path = prefix.with_name(f"{prefix.name}_{name}.png")
+        fig.savefig(path, dpi=120)
+        plt.close(fig)
+        out.append(path)
+    return out

@@ -1,0 +1,165 @@
+"""The one runner under every sweep: parameter points → steady-state summaries, per-point status.
+
+``run_points`` turns a base config and a list of changes (one dict per point) into kernel inputs,
+runs them in parallel in compiled code (``run_batch``; ``run_chains`` for continuation) and returns
+plain arrays keyed by the sweep variable names.
+"""
+
+from __future__ import annotations
+
+import math
+import threading
+
+import numpy as np
+
+from .._kernel import layout as L
+from .._kernel.integrate import run_batch, run_chains
+from ..config import load_config
+from ..errors import StickSlipError
+from ..metrics import severity
+from ..simulate import run_settings
+from ..system import REGIMES, STATUSES, initial_state, pack
+
+__all__ = ["run_points", "OUTPUTS", "prepare", "continuation_start"]
+
+# the compiled batch entry points are not re-entrant under every numba threading layer: one call at a
+# time per process (dask workers with several threads, user threads)
+_KERNEL_LOCK = threading.RLock()
+
+#: per-point outputs: name -> units
+OUTPUTS = {
+    "bit_speed_max": "rad/s", "bit_speed_min": "rad/s", "bit_speed_mean": "rad/s", "period": "s",
+    "stick_fraction": "1", "severity": "1", "regime": "", "status": "", "time_to_steady": "s",
+}
+
+
+def prepare(config, points, *, initial="rest"):
+    """Kernel arrays for each point; a point whose config is invalid gets its error message."""
+    base = load_config(config)
+    n = len(points)
+    Pm = np.zeros((n, L.NP))
+    Gm = np.zeros((n, L.NG))
+    Y0 = np.zeros((n, L.NS))
+    M0 = np.full(n, L.AUTO, dtype=np.int64)
+    errors = [None] * n
+    tw = tT = None
+    t_max = None
+    for i, changes in enumerate(points):
+        try:
+            cfg = base.replace(changes) if changes else base
+            duration, G = run_settings(cfg, stop=True)
+            P, tw_i, tT_i = pack(cfg.params)
+            y0, m0 = initial_state(cfg.params, "rest" if initial != "equilibrium" else "equilibrium")
+        except StickSlipError as exc:
+            errors[i] = f"failed: {exc}"
+            continue
+        if tw is None:
+            tw, tT = tw_i, tT_i
+        t_max = cfg.get("simulation.max_time") or duration
+        Pm[i], Gm[i], Y0[i], M0[i] = P, G, y0, m0
+    if tw is None:
+        tw, tT = np.zeros(2), np.zeros(2)
+    return Pm, Gm, Y0, M0, tw, tT, (t_max or base.get("simulation.duration")), errors
+
+
+def continuation_start(P, state, mode):
+    """``(y0, mode0)`` of a continuation step from a predecessor's final ``state`` and ``mode``.
+
+    The same rule as inside :func:`stickslip._kernel.integrate.run_chains` (which applies it along a
+    chain): the bit angle restarts at zero, a stuck predecessor lets the kernel decide the mode, and an
+    imposed top speed takes the new point's value. Used where a chain is cut into blocks, so that a
+    chain run block by block equals the chain run in one call.
+    """
+    y0 = np.array(state, dtype=float)
+    y0[L.S_PHI] = 0.0
+    m0 = L.AUTO if int(mode) == L.STUCK else int(mode)
+    if int(P[L.I_TOP]) == L.TOP_SPEED:
+        y0[L.S_W2] = P[L.I_W]
+    return y0, m0
+
+
+def run_points(config, points, *, initial="rest", chains=None, start=None) -> dict:
+    """Run parameter points to their steady state.
+
+    Parameters
+    ----------
+    config : Config, dict or path
+        The base config.
+    points : list of dict
+        One ``{"section.key": value}`` per point (SI numbers or unit strings).
+    initial : {"rest", "equilibrium"}
+        Initial state of each point (of the first point of each chain with ``chains``).
+    chains : list of list of int, optional
+        Continuation: along each chain a point starts from the final state of the previous one.
+    start : sequence of (state, mode) or None, optional
+        Keyword-only. Per point, ``None`` or the final ``(state, mode)`` of a predecessor run
+        elsewhere (e.g. the last point of the previous block of a chain): the point then starts from
+        it by the continuation rule (:func:`continuation_start`) instead of from ``initial``. With
+        ``chains``, only a chain's first point can use it (the others follow their chain).
+
+    Returns
+    -------
+    dict
+        Arrays of length ``len(points)`` keyed as :data:`OUTPUTS`, plus ``final_state`` (n, 5) and
+        ``final_mode`` (n,), the state and mode each run ended in (to continue from).
+    """
+    Pm, Gm, Y0, M0, tw, tT, t_max, errors = prepare(config, points, initial=initial)
+    n = len(points)
+    if start is not None:
+        if len(start) != n:
+            raise ValueError("start must have one entry per point")
+        for i, s0 in enumerate(start):
+            if s0 is not None and errors[i] is None:
+                Y0[i], M0[i] = continuation_start(Pm[i], s0[0], s0[1])
+    R = np.full((n, L.NR), np.nan)
+    ok = np.array([e is None for e in errors], dtype=bool)
+    if chains is None:
+        idx = np.flatnonzero(ok)
+        if idx.size:
+            Rb = np.empty((idx.size, L.NR))
+            with _KERNEL_LOCK:
+                run_batch(Pm[idx], tw, tT, Y0[idx], M0[idx], float(t_max), Gm[idx], Rb)
+            R[idx] = Rb
+    else:
+        lens = {len(c) for c in chains}
+        if len(lens) != 1:
+            raise ValueError("chains must have equal lengths")
+        nc, nj = len(chains), lens.pop()
+        ci = np.asarray(chains, dtype=np.int64).reshape(nc, nj)
+        Rc = np.full((nc, nj, L.NR), np.nan)
+        Rc[:, :, L.R_STATUS] = L.ST_FAIL_STEP  # so that a failed predecessor restarts its successor
+        if nc and nj:
+            with _KERNEL_LOCK:
+                run_chains(Pm[ci], tw, tT, Y0[ci], M0[ci], float(t_max), Gm[ci], Rc)
+            R[ci.ravel()] = Rc.reshape(nc * nj, L.NR)
+    return summarize(R, errors)
+
+
+def summarize(R, errors) -> dict:
+    """Kernel summaries → named arrays (strings for regime and status)."""
+    n = R.shape[0]
+    out = {k: np.full(n, np.nan) for k in OUTPUTS if k not in ("regime", "status")}
+    regime = np.empty(n, dtype=object)
+    status = np.empty(n, dtype=object)
+    for i in range(n):
+        if errors[i] is not None:
+            regime[i], status[i] = "unknown", errors[i]
+            continue
+        r = R[i]
+        status[i] = STATUSES[int(r[L.R_STATUS])]
+        regime[i] = REGIMES[int(r[L.R_REGIME])] if math.isfinite(r[L.R_REGIME]) else "unknown"
+        if status[i].startswith("failed"):
+            regime[i] = "unknown"
+            continue
+        out["bit_speed_max"][i] = r[L.R_MAX]
+        out["bit_speed_min"][i] = r[L.R_MIN]
+        out["bit_speed_mean"][i] = r[L.R_MEAN]
+        out["period"][i] = r[L.R_PERIOD] if regime[i] == "stick-slip" else np.nan
+        out["stick_fraction"][i] = r[L.R_STICK]
+        out["severity"][i] = severity(regime[i], r[L.R_MAX], r[L.R_MIN], r[L.R_MEAN])
+        out["time_to_steady"][i] = r[L.R_TSTEADY]
+    out["regime"] = regime.astype(str)
+    out["status"] = status.astype(str)
+    out["final_state"] = R[:, L.R_Y:L.R_Y + L.NS].copy()
+    out["final_mode"] = R[:, L.R_MODE].copy()
+    return out

@@ -1,0 +1,47 @@
+import math
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLES = ROOT / "examples"
+SHARED_DATA = ROOT.parent / "shared" / "data"
+
+
+def coulomb_cycle(k, J1, Ts, Td, v):
+    """Closed form of the undamped Coulomb stick-slip cycle with imposed top speed v.
+
+    Slip: J1 Ω1' = k x − Td, x' = v − Ω1; stick: x grows at v from (2Td − Ts)/k to Ts/k.
+    Returns period, peak bit speed, stick time, slip time.
+    """
+    w = math.sqrt(k / J1)
+    y0 = (Ts - Td) / k
+    psi = math.atan2(v / w, y0)
+    peak = v + math.sqrt((Ts - Td) ** 2 / (k * J1) + v**2)
+    stick = 2.0 * (Ts - Td) / (k * v)
+    slip = (math.pi + 2.0 * psi) / w
+    return {"period": stick + slip, "peak": peak, "stick": stick, "slip": slip}
+
+
+def lumped_coulomb(k=500.0, J1=400.0, Ts=12e3, Td=8e3, rpm=60.0, rtol=1e-10, duration=200.0, **extra):
+    cfg = {
+        "model": "drill_string",
+        "lumped": {"stiffness": k, "bit_inertia": J1},
+        "top_drive": {"mode": "speed", "speed": f"{rpm} rpm"},
+        "friction": {"law": "coulomb", "static_torque": Ts, "dynamic_torque": Td},
+        "simulation": {"duration": duration, "rtol": rtol, "output_step": 0.01},
+    }
+    for key, value in extra.items():
+        sec, name = key.split("__")
+        cfg.setdefault(sec, {})[name] = value
+    return cfg
+
+
+@pytest.fixture
+def full_scale_path():
+    return EXAMPLES / "full_scale.toml"
+
+
+@pytest.fixture
+def rig_path():
+    return EXAMPLES / "test_rig.toml"
