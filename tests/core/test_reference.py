@@ -58,9 +58,14 @@ def test_pavone_with_damping_matches_reference(mode):
     assert np.mean(ds.stuck.values == (M == 0)) > 0.995  # samples right at a switch may differ
 
 
-def test_rig_matches_reference(rig_path):
+RIG_PAVONE = {"friction.law": "pavone", "friction.static_coefficient": 0.068,
+              "friction.dynamic_coefficient": 0.045, "friction.decay": "0.3 s/rad"}
+
+
+@pytest.mark.parametrize("law", ["coulomb", "pavone"])
+def test_rig_matches_reference(rig_path, law):
     cfg = ss.load_config(rig_path).replace({"simulation.duration": 5.0, "simulation.output_step": 0.002,
-                                            "simulation.rtol": 1e-11})
+                                            "simulation.rtol": 1e-11, **(RIG_PAVONE if law == "pavone" else {})})
     ds = ss.simulate(cfg)
     t = ds.time.values
     tr, Y, M = reference_run(ref_params(cfg), t[-1], t)
