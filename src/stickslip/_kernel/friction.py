@@ -19,7 +19,7 @@ from numba import njit
 from .layout import I_GAMMA, I_LAW, I_MUC, I_MUS, I_TD, I_TS, I_WR, LAW_COULOMB, LAW_PAVONE
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def dynamic_torque(P, tw, tT, speed):
     """Sliding friction torque magnitude (N·m) at bit speed magnitude ``speed`` (rad/s)."""
     law = int(P[I_LAW])
@@ -30,7 +30,7 @@ def dynamic_torque(P, tw, tT, speed):
     return np.interp(speed, tw, tT)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def static_torque(P):
     """Static friction limit (N·m): the largest torque a stuck bit holds."""
     return P[I_TS]

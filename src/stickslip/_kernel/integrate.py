@@ -67,22 +67,22 @@ def _step(P, tw, tT, mode, y, h, K, yt, ynew):
     """One DP5 step of size h from y; K[0] = f(y) on entry, K[1..6] and ynew on exit (FSAL)."""
     for i in range(NS):
         yt[i] = y[i] + h * (A21 * K[0, i])
-    rhs(P, tw, tT, mode, yt, K[1])
+    rhs(P, tw, tT, mode, yt, K, 1)
     for i in range(NS):
         yt[i] = y[i] + h * (A31 * K[0, i] + A32 * K[1, i])
-    rhs(P, tw, tT, mode, yt, K[2])
+    rhs(P, tw, tT, mode, yt, K, 2)
     for i in range(NS):
         yt[i] = y[i] + h * (A41 * K[0, i] + A42 * K[1, i] + A43 * K[2, i])
-    rhs(P, tw, tT, mode, yt, K[3])
+    rhs(P, tw, tT, mode, yt, K, 3)
     for i in range(NS):
         yt[i] = y[i] + h * (A51 * K[0, i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
-    rhs(P, tw, tT, mode, yt, K[4])
+    rhs(P, tw, tT, mode, yt, K, 4)
     for i in range(NS):
         yt[i] = y[i] + h * (A61 * K[0, i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i] + A65 * K[4, i])
-    rhs(P, tw, tT, mode, yt, K[5])
+    rhs(P, tw, tT, mode, yt, K, 5)
     for i in range(NS):
         ynew[i] = y[i] + h * (B1 * K[0, i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i] + B6 * K[5, i])
-    rhs(P, tw, tT, mode, ynew, K[6])
+    rhs(P, tw, tT, mode, ynew, K, 6)
 
 
 @njit(cache=True)
@@ -115,8 +115,8 @@ def _event(kind, P, tw, tT, mode, y, K, h, th, ytmp, dtmp):
         return (1.0 if mode > 0 else -1.0) * ytmp[S_W1]
     if kind == EV_BREAK:
         return abs(stuck_torque(P, ytmp)) - static_torque(P)
-    rhs(P, tw, tT, mode, ytmp, dtmp)
-    return dtmp[S_W1]
+    rhs(P, tw, tT, mode, ytmp, dtmp, 0)
+    return dtmp[0, S_W1]
 
 
 @njit(cache=True)
@@ -180,8 +180,7 @@ def equilibrium_is_stable(P, tw, tT, mode, y, sc):
     J = np.empty((n, n))
     yp = y.copy()
     ym = y.copy()
-    fp = np.empty(NS)
-    fm = np.empty(NS)
+    F = np.empty((2, NS))
     for c in range(n):
         j = idx[c]
         d = 1e-7 * max(abs(y[j]), sc[j])
@@ -189,10 +188,10 @@ def equilibrium_is_stable(P, tw, tT, mode, y, sc):
         ym[:] = y
         yp[j] += d
         ym[j] -= d
-        rhs(P, tw, tT, mode, yp, fp)
-        rhs(P, tw, tT, mode, ym, fm)
+        rhs(P, tw, tT, mode, yp, F, 0)
+        rhs(P, tw, tT, mode, ym, F, 1)
         for r in range(n):
-            J[r, c] = (fp[idx[r]] - fm[idx[r]]) / (2.0 * d)
+            J[r, c] = (F[0, idx[r]] - F[1, idx[r]]) / (2.0 * d)
     ev = np.linalg.eigvals(J.astype(np.complex128))
     for v in ev:
         if v.real >= 0.0:
@@ -245,8 +244,8 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
     yt = np.empty(NS)
     ynew = np.empty(NS)
     ytmp = np.empty(NS)
-    dtmp = np.empty(NS)
-    rhs(P, tw, tT, mode, y, K[0])
+    dtmp = np.empty((1, NS))
+    rhs(P, tw, tT, mode, y, K, 0)
 
     for i in range(NR):
         res[i] = np.nan
@@ -416,7 +415,7 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
                     mode = STUCK
                 else:
                     mode = 1 if tq > 0.0 else -1
-            rhs(P, tw, tT, mode, y, K[0])
+            rhs(P, tw, tT, mode, y, K, 0)
             stat_since = -1.0
             stat_checked = False
             h = hh

@@ -24,19 +24,19 @@ from .layout import (
 )
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def string_torque(P, y):
     """Torque the string transmits to the bit (N·m): ``k (φ2 − φ1) + Cs (Ω2 − Ω1)``."""
     return P[I_K] * y[S_X] + P[I_CS] * (y[S_W2] - y[S_W1])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def stuck_torque(P, y):
     """Torque a stuck bit (Ω1 = 0) must hold (N·m); compared with the static limit."""
     return P[I_K] * y[S_X] + P[I_CS] * y[S_W2]
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def top_torque(P, y):
     """Driving torque at the top (N·m): STOR, PI output, motor torque kT·i, or the speed-mode reaction."""
     top = int(P[I_TOP])
@@ -49,7 +49,7 @@ def top_torque(P, y):
     return P[I_C2] * y[S_W2] + string_torque(P, y)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def bit_torque(P, tw, tT, mode, y):
     """Friction torque on the bit (N·m) in ``mode`` (stuck: it balances the string)."""
     if mode == STUCK:
@@ -58,26 +58,29 @@ def bit_torque(P, tw, tT, mode, y):
     return s * dynamic_torque(P, tw, tT, max(s * y[S_W1], 0.0))
 
 
-@njit(cache=True)
-def rhs(P, tw, tT, mode, y, dy):
-    """Right-hand side ``dy = f(y)`` of the model in ``mode`` (the system is autonomous)."""
+@njit(cache=True, inline="always")
+def rhs(P, tw, tT, mode, y, D, j):
+    """Right-hand side ``D[j] = f(y)`` of the model in ``mode`` (the system is autonomous).
+
+    Writing into row ``j`` of a 2-D array (the Runge–Kutta stages) avoids creating a view per call.
+    """
     ts = string_torque(P, y)
     if mode == STUCK:
-        dy[S_PHI] = 0.0
-        dy[S_W1] = 0.0
+        D[j, S_PHI] = 0.0
+        D[j, S_W1] = 0.0
     else:
-        dy[S_PHI] = y[S_W1]
-        dy[S_W1] = (ts - P[I_C1] * y[S_W1] - bit_torque(P, tw, tT, mode, y)) / P[I_J1]
-    dy[S_X] = y[S_W2] - y[S_W1]
+        D[j, S_PHI] = y[S_W1]
+        D[j, S_W1] = (ts - P[I_C1] * y[S_W1] - bit_torque(P, tw, tT, mode, y)) / P[I_J1]
+    D[j, S_X] = y[S_W2] - y[S_W1]
     top = int(P[I_TOP])
     if top == TOP_SPEED:
-        dy[S_W2] = 0.0
-        dy[S_E] = 0.0
+        D[j, S_W2] = 0.0
+        D[j, S_E] = 0.0
         return
-    dy[S_W2] = (top_torque(P, y) - P[I_C2] * y[S_W2] - ts - P[I_TF]) / P[I_J2]
+    D[j, S_W2] = (top_torque(P, y) - P[I_C2] * y[S_W2] - ts - P[I_TF]) / P[I_J2]
     if top == TOP_PI:
-        dy[S_E] = P[I_W] - y[S_W2]
+        D[j, S_E] = P[I_W] - y[S_W2]
     elif top == TOP_MOTOR:
-        dy[S_E] = (P[I_V] - P[I_R] * y[S_E] - P[I_KE] * y[S_W2]) / P[I_L]
+        D[j, S_E] = (P[I_V] - P[I_R] * y[S_E] - P[I_KE] * y[S_W2]) / P[I_L]
     else:
-        dy[S_E] = 0.0
+        D[j, S_E] = 0.0
