@@ -65,7 +65,7 @@ def summary_attrs(res) -> dict:
     return out
 
 
-def simulate(config) -> "xarray.Dataset":
+def simulate(config):
     """Integrate one run of a model config with exact stick/slip events.
 
     Parameters

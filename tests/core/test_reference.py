@@ -3,7 +3,6 @@
 Pavone friction with damping, in each top-drive mode, and the test rig.
 """
 
-import math
 
 import numpy as np
 import pytest

@@ -507,37 +507,20 @@ def channel_map_to_toml(data: dict) -> str:
     str
         TOML text that :func:`tomllib.loads` reads back to ``data``.
     """
-    lines = [f"{key} = {_toml_value(value)}" for key, value in data.items() if not isinstance(value, dict)]
-    for key, table in data.items():
-        if not isinstance(table, dict):
-            continue
-        if lines:
-            lines.append("")
-        lines.append(f"[{key}]")
-        lines.extend(f"{sub} = {_toml_value(value)}" for sub, value in table.items())
-    return "\n".join(lines) + "\n"
+    import tomli_w
+
+    return tomli_w.dumps(_plain(data))
 
 
-def _toml_value(value) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, str):
-        return json.dumps(value, ensure_ascii=False)
-    if isinstance(value, int):
-        return str(value)
-    if isinstance(value, float):
-        if math.isnan(value):
-            return "nan"
-        if math.isinf(value):
-            return "inf" if value > 0 else "-inf"
-        return repr(value)
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_toml_value(v) for v in value) + "]"
+def _plain(value):
+    """numpy scalars and tuples → plain Python values that tomli_w writes."""
     if isinstance(value, dict):
-        return "{" + ", ".join(f"{k} = {_toml_value(v)}" for k, v in value.items()) + "}"
-    if hasattr(value, "item"):  # numpy scalar
-        return _toml_value(value.item())
-    raise TypeError(f"cannot write {type(value).__name__} to TOML")
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    if hasattr(value, "item") and not isinstance(value, (str, bytes)):
+        return value.item()
+    return value
 
 
 def write_channel_map(data: dict, path) -> Path:
