@@ -95,10 +95,8 @@ class Coulomb:
             )
 
     def torque(self, speed):
-        """Sliding torque magnitude (N·m) at |bit speed| (rad/s)."""
-        import numpy as np
-
-        return np.full_like(np.asarray(speed, dtype=float), self.dynamic_torque)
+        """Sliding torque magnitude (N·m) at |bit speed| (rad/s), evaluated by the compiled law."""
+        return _kernel_torque(self, speed)
 
 
 @dataclass(frozen=True)
@@ -131,11 +129,8 @@ class Pavone:
         return self.wob * self.radius * self.static_coefficient
 
     def torque(self, speed):
-        import numpy as np
-
-        w = np.abs(np.asarray(speed, dtype=float))
-        mu = self.dynamic_coefficient + (self.static_coefficient - self.dynamic_coefficient) * np.exp(-self.decay * w)
-        return self.wob * self.radius * mu
+        """Sliding torque magnitude (N·m) at |bit speed| (rad/s), evaluated by the compiled law."""
+        return _kernel_torque(self, speed)
 
 
 @dataclass(frozen=True)
@@ -162,9 +157,14 @@ class Table:
             )
 
     def torque(self, speed):
-        import numpy as np
+        """Sliding torque magnitude (N·m) at |bit speed| (rad/s), evaluated by the compiled law."""
+        return _kernel_torque(self, speed)
 
-        return np.interp(np.abs(np.asarray(speed, dtype=float)), self.speeds, self.torques)
+
+def _kernel_torque(friction, speed):
+    from .system import sliding_torque
+
+    return sliding_torque(friction, speed)
 
 
 def _check_friction(friction):

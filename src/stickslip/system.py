@@ -10,7 +10,7 @@ import math
 import numpy as np
 
 from ._kernel import layout as L
-from ._kernel.friction import dynamic_torque
+from ._kernel.friction import dynamic_torque, dynamic_torque_array
 from .errors import ConfigError
 from .params import Coulomb, DrillString, Pavone, Table
 
@@ -53,7 +53,12 @@ def pack(params):
         P[L.I_KT] = params.torque_constant
         P[L.I_TF] = params.friction_torque
         P[L.I_V] = params.voltage
-    f = params.friction
+    tw, tT = _pack_friction(params.friction, P)
+    return P, tw, tT
+
+
+def _pack_friction(f, P):
+    """Write a friction law into P; return its table (tw, tT)."""
     P[L.I_TS] = f.static_torque
     tw, tT = _EMPTY_TABLE
     if isinstance(f, Coulomb):
@@ -68,7 +73,15 @@ def pack(params):
     elif isinstance(f, Table):
         P[L.I_LAW] = L.LAW_TABLE
         tw, tT = np.asarray(f.speeds, float), np.asarray(f.torques, float)
-    return P, tw, tT
+    return tw, tT
+
+
+def sliding_torque(friction, speed):
+    """Sliding friction torque magnitude (N·m) of a law at bit speeds (rad/s), by the kernel."""
+    P = np.zeros(L.NP)
+    tw, tT = _pack_friction(friction, P)
+    w = np.asarray(speed, dtype=float)
+    return dynamic_torque_array(P, tw, tT, np.atleast_1d(w).ravel()).reshape(w.shape)
 
 
 def nominal_speed(params) -> float:
@@ -130,14 +143,15 @@ def equilibrium(params, *, strict=True):
         return y
     if isinstance(params, DrillString):
         def balance(w):
-            return params.surface_torque - (C1 + params.top_damping) * w - dynamic_torque(P, tw, tT, w)
+            return (params.surface_torque - (C1 + params.top_damping) * w
+                    - dynamic_torque_array(P, tw, tT, np.atleast_1d(np.asarray(w, float))))
         w_hi = abs(params.surface_torque) / max(C1 + params.top_damping, 1e-300)
     else:
         R, ke, kT = params.resistance, params.voltage_constant, params.torque_constant
 
         def balance(w):
-            return (kT * (params.voltage - ke * w) / R - (C1 + params.top_damping) * w
-                    - params.friction_torque - dynamic_torque(P, tw, tT, w))
+            return (kT * (params.voltage - ke * w) / R - (C1 + params.top_damping) * w - params.friction_torque
+                    - dynamic_torque_array(P, tw, tT, np.atleast_1d(np.asarray(w, float))))
         w_hi = params.voltage / ke
     root = _largest_root(balance, w_hi, brentq)
     if root is None:
@@ -155,7 +169,7 @@ def _largest_root(f, w_hi, brentq, n=2000):
     if not (w_hi > 0 and math.isfinite(w_hi)):
         return None
     w = np.linspace(0.0, w_hi, n)
-    v = np.array([f(x) for x in w])
+    v = f(w)
     idx = np.nonzero(np.sign(v[:-1]) * np.sign(v[1:]) <= 0)[0]
     idx = [i for i in idx if not (v[i] == 0 and i == 0)]
     if not idx:
@@ -163,7 +177,7 @@ def _largest_root(f, w_hi, brentq, n=2000):
     i = idx[-1]
     if v[i + 1] == 0:
         return float(w[i + 1])
-    return float(brentq(f, w[i], w[i + 1], xtol=1e-14, rtol=1e-14))
+    return float(brentq(lambda x: float(f(x)[0]), w[i], w[i + 1], xtol=1e-14, rtol=1e-14))
 
 
 def initial_state(params, initial: str = "rest"):

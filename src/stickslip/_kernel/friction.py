@@ -34,3 +34,12 @@ def dynamic_torque(P, tw, tT, speed):
 def static_torque(P):
     """Static friction limit (N·m): the largest torque a stuck bit holds."""
     return P[I_TS]
+
+
+@njit(cache=True)
+def dynamic_torque_array(P, tw, tT, speeds):
+    """:func:`dynamic_torque` over an array of speed magnitudes (rad/s)."""
+    out = np.empty(speeds.shape[0])
+    for i in range(speeds.shape[0]):
+        out[i] = dynamic_torque(P, tw, tT, abs(speeds[i]))
+    return out
