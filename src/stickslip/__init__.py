@@ -12,7 +12,9 @@ Public API (everything else is internal)::
 from .config import Config, load_config
 from .errors import ConfigError, DataError, StickSlipError
 from .metrics import metrics
+from .sensitivity import sensitivity
 from .simulate import simulate
 
-__all__ = ["Config", "load_config", "simulate", "metrics", "ConfigError", "DataError", "StickSlipError"]
+__all__ = ["Config", "load_config", "simulate", "metrics", "sensitivity", "ConfigError", "DataError",
+           "StickSlipError"]
 __version__ = "0.1.0"

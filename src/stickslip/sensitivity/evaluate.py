@@ -19,7 +19,7 @@ from ..sweep.runner import OUTPUTS as RUNNER_OUTPUTS
 from ..sweep.runner import run_points
 from ..units import DIMENSIONS, to_si
 
-__all__ = ["OUTPUTS", "evaluate", "critical_key", "output_units", "run"]
+__all__ = ["OUTPUTS", "critical_key", "evaluate", "output_units", "run"]
 
 #: outputs a sensitivity analysis can take (the sweep variables and the critical speed)
 OUTPUTS = ("severity", "bit_speed_max", "bit_speed_min", "bit_speed_mean", "stick_fraction", "period",
@@ -75,7 +75,7 @@ def evaluate(cfg, keys, X, output, *, scheduler=None, rpm_range=None, rpm_points
     return np.asarray(r[output], float), np.asarray(r["status"], str), np.asarray(r["regime"], str)
 
 
-def speed_grid(cfg, rpm_range, rpm_points) -> np.ndarray:
+def speed_grid(cfg, rpm_range, rpm_points, refine=0) -> np.ndarray:
     """The critical-speed grid (SI values of the speed key)."""
     key = critical_key(cfg)
     from ..config import SCHEMA
@@ -90,7 +90,9 @@ def speed_grid(cfg, rpm_range, rpm_points) -> np.ndarray:
             a, sep, b = rpm_range.partition(":")
             if not sep:
                 raise ConfigError("rpm_range", f"expected LOW:HIGH, got {rpm_range!r}")
-            rpm_range = (a.strip(), b.strip())
+            from .problem import _number_or_text
+
+            rpm_range = (_number_or_text(a), _number_or_text(b))
         if len(rpm_range) != 2:
             raise ConfigError("rpm_range", f"expected (LOW, HIGH), got {rpm_range!r}")
         lo, hi = (to_si(v, dim, "rpm_range") for v in rpm_range)
@@ -109,7 +111,7 @@ def _critical(cfg, keys, X, *, scheduler, rpm_range, rpm_points, refine):
         raise ConfigError(key, "is the speed swept to find critical_rpm; it cannot also be a varied parameter")
     X = np.asarray(X, float)
     m = len(X)
-    grid = speed_grid(cfg, rpm_range, rpm_points)
+    grid = speed_grid(cfg, rpm_range, rpm_points, refine)
     K = grid.size
     keys_k = list(keys) + [key]
     rows = np.repeat(X, K, axis=0)

@@ -13,7 +13,7 @@ import numpy as np
 from ..errors import ConfigError
 from .problem import BOUNDED, salib_problem, to_unit_quantiles
 
-__all__ = ["sample", "analyze", "DEFAULT_N", "MIN_GROUPS"]
+__all__ = ["DEFAULT_N", "MIN_GROUPS", "analyze", "sample"]
 
 DEFAULT_N = {"sobol": 128, "morris": 20, "oat": 11}
 #: fewest usable Saltelli blocks / Morris trajectories an analysis accepts

@@ -30,7 +30,7 @@ from ..config import _check_key
 from ..errors import ConfigError
 from ..units import DIMENSIONS, to_si
 
-__all__ = ["Param", "parse_params", "parse_range_text", "salib_problem", "to_unit_quantiles", "DISTRIBUTIONS"]
+__all__ = ["DISTRIBUTIONS", "Param", "parse_params", "parse_range_text", "salib_problem", "to_unit_quantiles"]
 
 #: distribution name -> number of values after the name
 DISTRIBUTIONS = {"unif": 2, "logunif": 2, "triang": 3, "norm": 2, "truncnorm": 4, "lognorm": 2}
@@ -84,7 +84,7 @@ def _dimension(model: str, key: str) -> str:
 
 def _param(cfg, key, spec) -> Param:
     dim = _dimension(cfg.model, key)
-    si = lambda v, what: to_si(v, dim, f"{key} ({what})")  # noqa: E731
+    si = lambda v, what: to_si(v, dim, f"{key} ({what})")
     if isinstance(spec, str):
         spec = parse_range_text(f"{key}={spec}", key)[1]
     if not isinstance(spec, (tuple, list)) or not spec:
