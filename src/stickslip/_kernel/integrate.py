@@ -158,12 +158,9 @@ def initial_mode(P, y):
 
 
 @njit(cache=True)
-def equilibrium_is_stable(P, tw, tT, mode, y, sc):
-    """True if the smooth slip-mode system is linearly stable at the stationary state y.
-
-    The Jacobian is taken by central differences over the dynamic states only (the bit angle is
-    cyclic; Ω2 is not a state in speed mode; the fifth state only in PI and motor modes).
-    """
+def _dynamic_states(P):
+    """Indices of the states that carry dynamics (the bit angle is cyclic; Ω2 is imposed in speed
+    mode; the fifth state exists only in PI and motor modes), and their number."""
     top = int(P[I_TOP])
     idx = np.empty(4, dtype=np.int64)
     n = 0
@@ -177,10 +174,14 @@ def equilibrium_is_stable(P, tw, tT, mode, y, sc):
     if top == TOP_PI or top == TOP_MOTOR:
         idx[n] = S_E
         n += 1
-    J = np.empty((n, n))
+    return idx, n
+
+
+@njit(cache=True)
+def _jacobian(P, tw, tT, mode, y, sc, idx, n, J, F):
+    """Central-difference Jacobian of the slip-mode right-hand side over the dynamic states."""
     yp = y.copy()
     ym = y.copy()
-    F = np.empty((2, NS))
     for c in range(n):
         j = idx[c]
         d = 1e-7 * max(abs(y[j]), sc[j])
@@ -192,11 +193,44 @@ def equilibrium_is_stable(P, tw, tT, mode, y, sc):
         rhs(P, tw, tT, mode, ym, F, 1)
         for r in range(n):
             J[r, c] = (F[0, idx[r]] - F[1, idx[r]]) / (2.0 * d)
+
+
+@njit(cache=True)
+def steady_equilibrium(P, tw, tT, mode, y, sc, tau):
+    """Newton solve of f(y) = 0 in slip ``mode`` from a nearby state; stability of the solution.
+
+    Returns (ok, stable, yeq): ``ok`` if Newton converged to an equilibrium that still slips in
+    ``mode``, ``stable`` if all eigenvalues of the Jacobian there lie in the left half-plane.
+    """
+    idx, n = _dynamic_states(P)
+    J = np.empty((n, n))
+    F = np.empty((2, NS))
+    f = np.empty(n)
+    yeq = y.copy()
+    ok = False
+    for _ in range(30):
+        rhs(P, tw, tT, mode, yeq, F, 0)
+        small = True
+        for r in range(n):
+            f[r] = F[0, idx[r]]
+            if abs(f[r]) * tau > 1e-13 * sc[idx[r]]:
+                small = False
+        if small:
+            ok = True
+            break
+        _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
+        dx = np.linalg.solve(J, -f)
+        for r in range(n):
+            yeq[idx[r]] += dx[r]
+    s = 1.0 if mode > 0 else -1.0
+    if not ok or s * yeq[S_W1] <= 0.0:
+        return False, False, yeq
+    _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
     ev = np.linalg.eigvals(J.astype(np.complex128))
     for v in ev:
         if v.real >= 0.0:
-            return False
-    return True
+            return True, False, yeq
+    return True, True, yeq
 
 
 @njit(cache=True)
@@ -327,29 +361,21 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
                     sec[row, 7] = run_min
                     run_min = np.inf
                     nsec += 1
+                    decayed = False
                     if nsec >= 4 and _decays_to_rest(sec, nsec):
-                        # a geometric decay of the oscillation towards steady rotation
-                        cur = (nsec - 1) % NB
-                        prv = (nsec - 2) % NB
-                        pp = (nsec - 3) % NB
-                        # Aitken limit of the peaks: the equilibrium speed
-                        e1 = sec[prv, 1] - sec[pp, 1]
-                        e2 = sec[cur, 1] - sec[prv, 1]
-                        wm = sec[cur, 1] - e2 * e2 / (e2 - e1) if e2 != e1 else sec[cur, 1]
-                        res[R_REGIME] = RG_STEADY
-                        res[R_PERIOD] = np.nan
-                        res[R_MAX] = wm
-                        res[R_MIN] = wm
-                        res[R_MEAN] = wm
-                        res[R_STICK] = 0.0
-                        res[R_TSTEADY] = sec[cur, 0]
-                        converged = True
-                        status = ST_CONVERGED
-                        if stop:
-                            t = t + th_x * hh
-                            y[:] = ytmp
-                            break
-                    elif nsec >= 2:
+                        # a geometric decay towards steady rotation: solve for that equilibrium
+                        ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, ytmp, sc, tau)
+                        if ok and stable:
+                            decayed = True
+                            _set_steady(res, yeq[S_W1], sec[(nsec - 1) % NB, 0], RG_STEADY)
+                            converged = True
+                            status = ST_CONVERGED
+                            if stop:
+                                t = t + th_x * hh
+                                y[:] = yeq
+                                y[S_PHI] = ytmp[S_PHI]
+                                break
+                    if nsec >= 2 and not decayed:
                         cur = (nsec - 1) % NB
                         for m in range(1, min(nsec - 1, MAXLAG) + 1):
                             prv = (nsec - 1 - m) % NB
@@ -439,15 +465,18 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
                 stat_since = t
             elif t - stat_since >= settle and not stat_checked:
                 stat_checked = True
-                if mode == STUCK or equilibrium_is_stable(P, tw, tT, mode, y, sc):
-                    res[R_REGIME] = RG_STUCK if mode == STUCK else RG_STEADY
-                    res[R_PERIOD] = np.nan
-                    res[R_MAX] = y[S_W1]
-                    res[R_MIN] = y[S_W1]
-                    res[R_MEAN] = y[S_W1]
-                    res[R_STICK] = 1.0 if mode == STUCK else 0.0
-                    res[R_TSTEADY] = stat_since
+                if mode == STUCK:
+                    _set_steady(res, 0.0, stat_since, RG_STUCK)
                     converged = True
+                else:
+                    ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, y, sc, tau)
+                    if ok and stable:
+                        _set_steady(res, yeq[S_W1], stat_since, RG_STEADY)
+                        converged = True
+                        if stop:
+                            yeq[S_PHI] = y[S_PHI]
+                            y[:] = yeq
+                if converged:
                     status = ST_CONVERGED
                     if stop:
                         break
@@ -499,6 +528,18 @@ def _decays_to_rest(sec, nsec):
         return False
     a_inf = a[3] - d3 * d3 / (d3 - d2)
     return abs(a_inf) <= 0.01 * a[3]
+
+
+@njit(cache=True)
+def _set_steady(res, w, t_from, regime):
+    """Summary of a steady state: constant bit speed w (rad/s), from time t_from (s)."""
+    res[R_REGIME] = regime
+    res[R_PERIOD] = np.nan
+    res[R_MAX] = w
+    res[R_MIN] = w
+    res[R_MEAN] = w
+    res[R_STICK] = 1.0 if regime == RG_STUCK else 0.0
+    res[R_TSTEADY] = t_from
 
 
 @njit(cache=True)
