@@ -13,8 +13,10 @@ from .config import Config, load_config
 from .errors import ConfigError, DataError, StickSlipError
 from .metrics import metrics
 from .sensitivity import sensitivity
+from .sweep.bifurcation import bifurcation
+from .sweep.maps import stick_slip_map
 from .simulate import simulate
 
-__all__ = ["Config", "load_config", "simulate", "metrics", "sensitivity", "ConfigError", "DataError",
-           "StickSlipError"]
+__all__ = ["Config", "load_config", "simulate", "metrics", "bifurcation", "stick_slip_map", "sensitivity",
+           "ConfigError", "DataError", "StickSlipError"]
 __version__ = "0.1.0"

@@ -2,7 +2,8 @@
 
 Definitions (over the steady part, or a given window):
 
-* ``regime``: ``"stuck"`` (the bit never turns), ``"stick-slip"`` (the bit stops, or reverses,
+* ``regime``: ``"stuck"`` (the bit does not turn; for sampled data: stuck at least half the window
+  with no complete stick-slip cycle in it), ``"stick-slip"`` (the bit stops, or reverses,
   once per cycle or more), ``"steady"`` (constant rotation), ``"oscillating"`` (a periodic
   oscillation that never stops the bit);
 * ``period`` (s): time between successive breakaways (NaN unless stick-slip);
@@ -94,9 +95,11 @@ def sampled_metrics(t, w, stuck, window=None, *, min_stick=0.0) -> dict:
     starts, stops = starts[keep], stops[keep]
     # breakaways: ends of stick phases followed by slip inside the window
     breaks = stops[stops < t.size]
-    if stuck[valid].mean() >= 0.99 and breaks.size == 0:
+    frac_stuck = float(stuck[valid].mean())
+    if breaks.size < 2 and frac_stuck >= 0.5:
+        # mostly stuck, with no complete stick-slip cycle in the window
         out.update(regime="stuck", bit_speed_max=float(np.nanmax(w)), bit_speed_min=float(np.nanmin(w)),
-                   bit_speed_mean=float(np.nanmean(w)), stick_fraction=1.0)
+                   bit_speed_mean=float(np.nanmean(w)), stick_fraction=frac_stuck)
         return out
     reversal = np.flatnonzero((w[:-1] > 0) & (w[1:] < 0)) + 1
     if breaks.size >= 2 or (breaks.size < 2 and reversal.size >= 2 and starts.size == 0):

@@ -289,7 +289,9 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
         _record_output(P, tw, tT, mode, y, io, out_y, out_tb, out_tt, out_mode)
         io += 1
 
-    sec = np.zeros((NB, 8))  # t, Ω1, twist, Ω2, e, φ1, cumulative stuck time, min Ω1 since last
+    # t, Ω1, twist, Ω2, e, φ1, cumulative stuck time, min Ω1 since last, cumulative breakaways
+    sec = np.zeros((NB, 9))
+    nbreak = 0
     nsec = 0
     stuck_cum = 0.0
     run_min = np.inf
@@ -347,8 +349,9 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
             if (a0 > 0.0 and a1 < 0.0) or (a0 < 0.0 and a1 > 0.0):
                 th_x = _locate(EV_ACCEL, P, tw, tT, mode, y, K, hh, 0.0, a0, th_end, a1, ytmp, dtmp)
                 _dense(y, K, hh, th_x, ytmp)
-                if a0 < 0.0:  # minimum
-                    run_min = min(run_min, ytmp[S_W1])
+                if a0 < 0.0:  # minimum (a value within rounding of zero is the zero it touches)
+                    wmin = ytmp[S_W1] if abs(ytmp[S_W1]) > 1e-12 * sc[S_W1] else 0.0
+                    run_min = min(run_min, wmin)
                 else:  # maximum: a return to the Poincaré section
                     row = nsec % NB
                     sec[row, 0] = t + th_x * hh
@@ -359,6 +362,7 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
                     sec[row, 5] = ytmp[S_PHI]
                     sec[row, 6] = stuck_cum
                     sec[row, 7] = run_min
+                    sec[row, 8] = nbreak
                     run_min = np.inf
                     nsec += 1
                     decayed = False
@@ -391,7 +395,10 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
                                     mx = max(mx, sec[rr, 1])
                                     mn = min(mn, sec[rr, 7])
                                 stick = (sec[cur, 6] - sec[prv, 6]) / period
-                                res[R_PERIOD] = period
+                                # the period is the time between breakaways (a cycle of the
+                                # section may hold several, e.g. a period-doubled orbit)
+                                nb = sec[cur, 8] - sec[prv, 8]
+                                res[R_PERIOD] = period / nb if nb > 0 else period
                                 res[R_MAX] = mx
                                 res[R_MIN] = mn
                                 res[R_MEAN] = (sec[cur, 5] - sec[prv, 5]) / period
@@ -433,6 +440,7 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
             y[:] = ynew
             if mode == STUCK:
                 mode = 1 if stuck_torque(P, y) > 0.0 else -1
+                nbreak += 1
             else:
                 y[S_W1] = 0.0
                 run_min = min(run_min, 0.0)
@@ -564,7 +572,8 @@ def _summary_unconverged(sec, nsec, mode, y, t, stuck_cum, res):
         res[R_TSTEADY] = sec[old, 0]
         if stick > 0.0 or mn <= 0.0:
             res[R_REGIME] = RG_STICK_SLIP
-            res[R_PERIOD] = span / (n - 1)
+            nb = sec[cur, 8] - sec[old, 8]
+            res[R_PERIOD] = span / nb if nb > 0 else span / (n - 1)
         else:
             res[R_REGIME] = RG_OSCILLATING
     else:
@@ -585,6 +594,22 @@ def run_batch(Pm, tw, tT, Y0, M0, t_end, Gm, R):
         integrate(Pm[i], tw, tT, Y0[i], M0[i], t_end, Gm[i], e1, e2, e1, e1, e1, R[i])
 
 
+@njit(cache=True)
+def continuation_start(P, state, mode, y0):
+    """The continuation rule: a point starts from its predecessor's final ``state`` and ``mode``.
+
+    Writes the initial state into ``y0`` and returns the initial mode: the bit angle restarts at
+    zero (it is cyclic), an imposed top speed takes the new point's value, and a stuck predecessor
+    lets the kernel decide the mode from the state.
+    """
+    for i in range(NS):
+        y0[i] = state[i]
+    y0[S_PHI] = 0.0
+    if int(P[I_TOP]) == TOP_SPEED:
+        y0[S_W2] = P[I_W]
+    return AUTO if mode == STUCK else mode
+
+
 @njit(parallel=True, cache=True)
 def run_chains(Pm, tw, tT, Y0, M0, t_end, Gm, R):
     """Continuation: chains c in parallel; along a chain, point j starts from point j−1's final state.
@@ -600,10 +625,5 @@ def run_chains(Pm, tw, tT, Y0, M0, t_end, Gm, R):
             m0 = M0[c, j]
             y0[:] = Y0[c, j]
             if j > 0 and R[c, j - 1, R_STATUS] <= ST_NOT_CONVERGED:
-                for i in range(NS):
-                    y0[i] = R[c, j - 1, R_Y + i]
-                y0[S_PHI] = 0.0
-                m0 = AUTO if R[c, j - 1, R_MODE] == STUCK else int(R[c, j - 1, R_MODE])
-                if int(Pm[c, j, I_TOP]) == TOP_SPEED:
-                    y0[S_W2] = Pm[c, j, I_W]
+                m0 = continuation_start(Pm[c, j], R[c, j - 1, R_Y:R_Y + NS], int(R[c, j - 1, R_MODE]), y0)
             integrate(Pm[c, j], tw, tT, y0, m0, t_end, Gm[c, j], e1, e2, e1, e1, e1, R[c, j])

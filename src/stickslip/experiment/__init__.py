@@ -4,14 +4,33 @@ Submodules are imported on first use so that ``import stickslip.experiment`` sta
 
 - :mod:`.channels` — channel-map TOML parsing and validation;
 - :mod:`.readers` — :func:`read_measurement` (``.mat``, ``.csv``, ``.tdms`` → SI dataset);
-- :mod:`.synthetic` — :func:`synthesize` and :func:`write_measurement` (simulation → file).
+- :mod:`.synthetic` — :func:`synthesize` and :func:`write_measurement` (simulation → file);
+- :mod:`.metrics` — :func:`measured_metrics` (the simulator's metrics on measured data),
+  :func:`stuck_stretches`, :func:`friction_curve`, :func:`cycle_features`;
+- :mod:`.identify` — :func:`identify` (fit config keys to a measured run);
+- :mod:`.compare` — :func:`experimental_bifurcation`, :func:`numerical_bifurcation`,
+  :func:`compare_bifurcation`.
 """
 
 from __future__ import annotations
 
 import importlib
 
-__all__ = ["read_measurement", "load_channel_map", "synthesize", "write_measurement"]
+__all__ = [
+    "Identification",
+    "compare_bifurcation",
+    "cycle_features",
+    "experimental_bifurcation",
+    "friction_curve",
+    "identify",
+    "load_channel_map",
+    "measured_metrics",
+    "numerical_bifurcation",
+    "read_measurement",
+    "stuck_stretches",
+    "synthesize",
+    "write_measurement",
+]
 
 _LAZY = {
     "read_measurement": "readers",
@@ -20,7 +39,24 @@ _LAZY = {
     "load_channel_map": "channels",
     "synthesize": "synthetic",
     "write_measurement": "synthetic",
+    "measured_metrics": "metrics",
+    "stuck_stretches": "metrics",
+    "friction_curve": "metrics",
+    "cycle_features": "metrics",
+    "experimental_bifurcation": "compare",
+    "numerical_bifurcation": "compare",
+    "compare_bifurcation": "compare",
 }
+
+
+# ``identify`` is both a submodule and its main function. Importing a submodule binds it as an
+# attribute of the package, which would shadow a lazily exported function of the same name, so
+# this one is imported eagerly (it is light: numpy and the config) and the function rebound.
+from . import identify as _identify_module
+
+identify = _identify_module.identify
+Identification = _identify_module.Identification
+del _identify_module
 
 
 def __getattr__(name: str):

@@ -13,6 +13,7 @@ import threading
 import numpy as np
 
 from .._kernel import layout as L
+from .._kernel.integrate import continuation_start as _kernel_continuation_start
 from .._kernel.integrate import run_batch, run_chains
 from ..config import load_config
 from ..errors import StickSlipError
@@ -20,7 +21,7 @@ from ..metrics import severity
 from ..simulate import run_settings
 from ..system import REGIMES, STATUSES, initial_state, pack
 
-__all__ = ["run_points", "OUTPUTS", "prepare", "continuation_start"]
+__all__ = ["OUTPUTS", "continuation_start", "prepare", "run_points"]
 
 # the compiled batch entry points are not re-entrant under every numba threading layer: one call at a
 # time per process (dask workers with several threads, user threads)
@@ -63,19 +64,12 @@ def prepare(config, points, *, initial="rest"):
 
 
 def continuation_start(P, state, mode):
-    """``(y0, mode0)`` of a continuation step from a predecessor's final ``state`` and ``mode``.
-
-    The same rule as inside :func:`stickslip._kernel.integrate.run_chains` (which applies it along a
-    chain): the bit angle restarts at zero, a stuck predecessor lets the kernel decide the mode, and an
-    imposed top speed takes the new point's value. Used where a chain is cut into blocks, so that a
-    chain run block by block equals the chain run in one call.
-    """
-    y0 = np.array(state, dtype=float)
-    y0[L.S_PHI] = 0.0
-    m0 = L.AUTO if int(mode) == L.STUCK else int(mode)
-    if int(P[L.I_TOP]) == L.TOP_SPEED:
-        y0[L.S_W2] = P[L.I_W]
-    return y0, m0
+    """``(y0, mode0)`` of a continuation step from a predecessor's final ``state`` and ``mode``:
+    the kernel's own rule (:func:`stickslip._kernel.integrate.continuation_start`, which
+    ``run_chains`` applies along a chain), for chains cut into blocks."""
+    y0 = np.empty(L.NS)
+    m0 = _kernel_continuation_start(P, np.asarray(state, dtype=float), int(mode), y0)
+    return y0, int(m0)
 
 
 def run_points(config, points, *, initial="rest", chains=None, start=None) -> dict:
@@ -128,7 +122,14 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         ci = np.asarray(chains, dtype=np.int64).reshape(nc, nj)
         Rc = np.full((nc, nj, L.NR), np.nan)
         Rc[:, :, L.R_STATUS] = L.ST_FAIL_STEP  # so that a failed predecessor restarts its successor
-        if nc and nj:
+        bad = np.flatnonzero(~ok)
+        if bad.size and ok.any():
+            # an invalid point inside a chain: a valid stand-in allowed no step, so the kernel marks it
+            # failed at once (the successor restarts from its own initial state); its message is kept
+            j = int(np.flatnonzero(ok)[0])
+            Pm[bad], Gm[bad], Y0[bad], M0[bad] = Pm[j], Gm[j], Y0[j], L.AUTO
+            Gm[bad, L.G_MAXSTEPS] = 0.0
+        if nc and nj and ok.any():
             with _KERNEL_LOCK:
                 run_chains(Pm[ci], tw, tT, Y0[ci], M0[ci], float(t_max), Gm[ci], Rc)
             R[ci.ravel()] = Rc.reshape(nc * nj, L.NR)
@@ -163,3 +164,71 @@ def summarize(R, errors) -> dict:
     out["final_state"] = R[:, L.R_Y:L.R_Y + L.NS].copy()
     out["final_mode"] = R[:, L.R_MODE].copy()
     return out
+
+
+# ---------------------------------------------------------------- blocks (checkpointing, scale-out)
+#: chains advanced together in one continuation block (parallel inside the block)
+CHAIN_GROUP = 32
+#: default number of points per block
+BLOCK_SIZE = 256
+
+
+def plan_blocks(n_points, chains=None, block_size=BLOCK_SIZE):
+    """Cut a sweep into blocks: a list of dicts with ``points`` (flat indices, in run order),
+    ``chains`` (None, or the block's chains as an int array (group, steps) of positions in
+    ``points``) and ``after`` (the id of the block whose final states this one continues, or None).
+
+    Independent points (``chains=None``) make consecutive blocks of ``block_size``. Continuation
+    chains (equal lengths) are grouped by :data:`CHAIN_GROUP`; each group advances block by block,
+    ``block_size // group`` steps at a time. Blocks are numbered step-major, so groups progress
+    side by side. The plan depends only on its arguments (a resumed sweep cuts identically).
+    """
+    block_size = int(block_size)
+    if block_size < 1:
+        raise ValueError("block_size must be positive")
+    blocks = []
+    if chains is None:
+        for a in range(0, n_points, block_size):
+            idx = np.arange(a, min(a + block_size, n_points), dtype=np.int64)
+            blocks.append({"id": len(blocks), "points": idx, "chains": None, "after": None})
+        return blocks
+    ch = np.asarray(chains, dtype=np.int64)
+    nc, nj = ch.shape
+    gs = min(nc, CHAIN_GROUP)
+    steps = max(1, block_size // gs)
+    groups = [ch[g:g + gs] for g in range(0, nc, gs)]
+    nq = -(-nj // steps)
+    for q in range(nq):
+        for g, grp in enumerate(groups):
+            sub = grp[:, q * steps:(q + 1) * steps]
+            local = np.arange(sub.size, dtype=np.int64).reshape(sub.shape)
+            after = (q - 1) * len(groups) + g if q > 0 else None
+            blocks.append({"id": len(blocks), "points": sub.ravel(), "chains": local, "after": after})
+    return blocks
+
+
+def block_start(block, prev_block, prev_result):
+    """Per-point ``start`` for :func:`run_points`: each chain's first point continues from the final
+    state of the same chain's last point in ``prev_result`` (unless that one failed); in a chain's
+    first block, from the block's ``seed`` ({position: (state, mode)}) where given."""
+    n = len(block["points"])
+    start = [None] * n
+    if prev_block is None:
+        for pos, s0 in (block.get("seed") or {}).items():
+            start[int(pos)] = s0
+        return start
+    last = prev_block["chains"][:, -1]
+    first = block["chains"][:, 0]
+    for r in range(first.size):
+        j = last[r]
+        if not str(prev_result["status"][j]).startswith("failed"):
+            start[first[r]] = (prev_result["final_state"][j], prev_result["final_mode"][j])
+    return start
+
+
+def run_block(config, point_changes, block, prev_block=None, prev_result=None, *, initial="rest") -> dict:
+    """Run one block of a plan (:func:`plan_blocks`): ``point_changes`` are the block's points'
+    changes (in block order). Locally and on dask workers alike."""
+    chains = None if block["chains"] is None else block["chains"].tolist()
+    start = block_start(block, prev_block, prev_result) if block["chains"] is not None else None
+    return run_points(config, point_changes, initial=initial, chains=chains, start=start)

@@ -16,7 +16,7 @@ from ..config import load_config
 from ..errors import ConfigError
 from ..units import DIMENSIONS, to_si
 
-__all__ = ["key_dimension", "key_units", "parse_spec", "sweep_values"]
+__all__ = ["DISPLAY", "display_units", "key_dimension", "key_units", "parse_spec", "sweep_values"]
 
 _NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
 
@@ -80,12 +80,16 @@ def parse_spec(spec, dim: str, field: str) -> np.ndarray:
             raise ConfigError(field, f"NUM must be a positive integer, got {num.strip()!r} in {spec!r}") from None
         if n < 1 or str(n) != num.strip().lstrip("+"):
             raise ConfigError(field, f"NUM must be a positive integer, got {num.strip()!r} in {spec!r}")
-        start, stop = to_si(ta, dim, field), to_si(tb, dim, field)
+        start, stop = _to_si(ta, ua, dim, field), _to_si(tb, ub, dim, field)
         return np.array([start]) if n == 1 else np.linspace(start, stop, n)
     items = [s for s in text.split(",")]
     if not text or any(not s.strip() for s in items):
         raise ConfigError(field, f"expected START:STOP:NUM or a comma-separated list, got {spec!r}")
-    return np.array([to_si(s.strip(), dim, field) for s in items], dtype=float)
+    return np.array([_to_si(*_split_quantity(s, field), dim, field) for s in items], dtype=float)
+
+
+def _to_si(text, has_unit, dim, field):
+    return to_si(text if has_unit else float(text), dim, field)
 
 
 def sweep_values(config, key: str, values, field: str | None = None) -> tuple[np.ndarray, str]:
@@ -105,7 +109,7 @@ def sweep_values(config, key: str, values, field: str | None = None) -> tuple[np
         else:
             try:
                 seq = list(np.ravel(np.asarray(values)))
-            except Exception:
+            except (TypeError, ValueError):
                 raise ConfigError(field, f"expected a sequence of values, got {type(values).__name__}") from None
         out = np.array([to_si(v.item() if isinstance(v, np.generic) else v, dim, field) for v in seq], dtype=float)
     if out.size == 0:
@@ -123,3 +127,28 @@ def sweep_values(config, key: str, values, field: str | None = None) -> tuple[np
 
 def format_value(v: float) -> str:
     return f"{v:.6g}" if math.isfinite(v) else str(v)
+
+
+#: engineer's display units of a dimension: (unit label, factor from SI)
+DISPLAY = {
+    "angular_speed": ("rpm", 30.0 / math.pi),
+    "force": ("kN", 1e-3),
+    "torque": ("kN·m", 1e-3),
+    "time": ("s", 1.0),
+    "inverse_angular_speed": ("s/rad", 1.0),
+    "voltage": ("V", 1.0),
+    "dimensionless": ("", 1.0),
+}
+
+
+def display_units(dim: str, values=None) -> tuple[str, float]:
+    """``(label, factor)`` to show SI values of a dimension in engineer's units (rpm, kN, kN·m).
+
+    Forces and torques below 1 kN (kN·m) — a laboratory rig — are shown in N (N·m).
+    """
+    label, factor = DISPLAY.get(dim, (key_units(dim) if dim in DIMENSIONS else "", 1.0))
+    if values is not None and dim in ("force", "torque"):
+        v = np.abs(np.asarray(values, dtype=float))
+        if v.size and np.nanmax(v) < 1e3:
+            label, factor = ("N" if dim == "force" else "N·m"), 1.0
+    return label, factor

@@ -1,0 +1,328 @@
+"""``stickslip experiment analyze | identify | compare``: measured rig data in, model out.
+
+    stickslip experiment analyze FILE --channels MAP.toml [--window T0:T1] [--plot PNG]
+    stickslip experiment identify FILE --channels MAP.toml --model CONFIG.toml --fit KEY,KEY,...
+                                  [--window T0:T1] -o FITTED.toml [--plot PNG]
+    stickslip experiment compare FILE [FILE ...] --channels MAP.toml --model CONFIG.toml --vary KEY
+                                 [--windows SECONDS | --values V1,V2,...] [-o FILE.nc] [--plot PNG]
+
+Speeds are printed in rpm, torques in N·m; the fitted TOML holds SI floats for the fitted keys.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+from ..errors import ConfigError
+from .common import parse_sets, parse_window, print_metrics
+
+RPM = 30.0 / math.pi
+
+_EPILOG = """examples:
+  stickslip experiment analyze 175_completo.mat --channels examples/rig_channels.toml --window 37:41 --plot rig.png
+  stickslip experiment identify 175_completo.mat --channels examples/rig_channels.toml \\
+      --model examples/test_rig.toml --window 37:41 -o fitted.toml --plot fit.png \\
+      --fit friction.static_torque,friction.dynamic_torque,string.stiffness,rotor.inertia,motor.voltage \\
+      --features period,bit_speed_max,bit_speed_mean
+  stickslip experiment compare 175_completo.mat --channels examples/rig_channels.toml \\
+      --model examples/rig_fitted.toml --vary bit.wob --windows 2 -o wob.nc --plot wob.png"""
+
+
+def _measurement_options(p, window=True):
+    p.add_argument("--channels", required=True, metavar="MAP.toml", help="channel map of the file(s)")
+    if window:
+        p.add_argument("--window", metavar="T0:T1", help="time window in seconds (default: the whole record)")
+    p.add_argument("--stick-tolerance", metavar="SPEED",
+                   help="stuck when |bit speed| <= this, e.g. '4 rpm' (default: max(4 rpm, 5 x noise))")
+    p.add_argument("--cutoff", type=float, metavar="HZ", help="zero-phase low-pass of the signals first (Hz)")
+
+
+def register(sub):
+    p = sub.add_parser("experiment", help="measured rig data: analyse, identify a model, compare diagrams",
+                       description="Measured test-rig data: metrics of a window, model identification, and "
+                                   "experimental vs numerical bifurcation diagrams.",
+                       epilog=_EPILOG, formatter_class=_raw())
+    esub = p.add_subparsers(dest="experiment_command", required=True, metavar="ACTION")
+
+    a = esub.add_parser("analyze", help="metrics, stuck stretches and torque-speed curve of a measured run",
+                        description="Print the metrics of a measured run (the simulator's definitions), its fully "
+                                    "stuck stretches and its torque-speed curve.")
+    a.add_argument("file", help="measured file (.mat, .csv, .tdms)")
+    _measurement_options(a)
+    a.add_argument("--min-stuck", type=float, default=0.5, metavar="SECONDS",
+                   help="shortest fully stuck stretch reported (default 0.5 s)")
+    a.add_argument("--plot", metavar="PNG", help="write the analysis figure")
+    a.set_defaults(func=run_analyze)
+
+    i = esub.add_parser("identify", help="fit model parameters to a measured run",
+                        description="Fit config keys to a measured run: friction keys from the torque-speed curve, "
+                                    "the others from the stick-slip cycle (period, peak, mean speed, stick fraction, "
+                                    "optionally the waveform). Writes the fitted config.")
+    i.add_argument("file", help="measured file (.mat, .csv, .tdms)")
+    _measurement_options(i)
+    i.add_argument("--model", required=True, metavar="CONFIG.toml", help="model config to start from")
+    i.add_argument("--fit", required=True, metavar="KEY,KEY,...", help="config keys to fit")
+    i.add_argument("-o", "--output", required=True, metavar="FITTED.toml", help="write the fitted config here")
+    i.add_argument("--features", metavar="F,F,...", help="cycle features in the residual (default: period,"
+                   "bit_speed_max,bit_speed_mean,stick_fraction; also bit_speed_min, severity)")
+    i.add_argument("--waveform", action="store_true", help="also fit the mean cycle's waveform")
+    i.add_argument("--start", action="append", metavar="KEY=VALUE", default=[],
+                   help="starting value of a fitted key (repeatable)")
+    i.add_argument("--settle", type=float, default=3.0, metavar="SECONDS",
+                   help="simulated transient discarded before the comparison (default 3 s)")
+    i.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a model value (repeatable)")
+    i.add_argument("--plot", metavar="PNG", help="write the overlay figure (measured vs fitted model)")
+    i.set_defaults(func=run_identify)
+
+    c = esub.add_parser("compare", help="experimental vs numerical bifurcation diagram",
+                        description="Build the experimental bifurcation diagram (one point per file, or per window of "
+                                    "one file, keyed by the measured channel mean or by --values), the model's diagram "
+                                    "over the same key with the same definitions, and their discrepancy.")
+    c.add_argument("files", nargs="+", metavar="FILE", help="measured file(s), one per operating point")
+    _measurement_options(c, window=False)
+    c.add_argument("--model", required=True, metavar="CONFIG.toml", help="model config (e.g. the identified one)")
+    c.add_argument("--vary", required=True, metavar="KEY", help="config key on the axis, e.g. bit.wob or motor.voltage")
+    c.add_argument("--windows", type=float, metavar="SECONDS",
+                   help="split each file into consecutive windows of this length (default: whole files)")
+    c.add_argument("--values", metavar="V1,V2,...", help="the key's value per file (per window with one file); "
+                   "default for bit.wob / top_drive.speed / top_drive.torque: the measured channel's mean")
+    c.add_argument("--model-values", metavar="START:STOP:NUM",
+                   help="the model's sweep (default: the measured range, 21 points)")
+    c.add_argument("--settle", type=float, default=5.0, metavar="SECONDS",
+                   help="simulated transient discarded per model point (default 5 s)")
+    c.add_argument("--span", type=float, metavar="SECONDS", help="analysed span per model point (default: the "
+                   "window length, or 4 s)")
+    c.add_argument("--no-friction-scaling", action="store_true",
+                   help="with --vary bit.wob and a Coulomb/table law: do not scale the friction torques with the WOB")
+    c.add_argument("-o", "--output", metavar="FILE.nc",
+                   help="write the experimental diagram here and the model's to FILE_model.nc")
+    c.add_argument("--plot", metavar="PNG", help="write both diagrams in one figure")
+    c.set_defaults(func=run_compare)
+
+
+def _raw():
+    import argparse
+
+    return argparse.RawDescriptionHelpFormatter
+
+
+def _read(path, channels):
+    from ..experiment.readers import read_measurement
+
+    return read_measurement(path, channels)
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def run_analyze(args) -> int:
+    from ..experiment.metrics import (
+        friction_curve,
+        measured_metrics,
+        prepare,
+        stuck_stretches,
+    )
+
+    ds = _read(args.file, args.channels)
+    window = parse_window(args.window)
+    opts = {"stick_tolerance": args.stick_tolerance, "cutoff": args.cutoff}
+    m = measured_metrics(ds, window, **opts)
+    tol = prepare(ds, window, **opts).tolerance
+    t = ds.time.values
+    w = window or (float(t[0]), float(t[-1]))
+    print(f"file            {args.file}")
+    print(f"window          {w[0]:g}–{w[1]:g} s")
+    print(f"stick tolerance {tol * RPM:.3g} rpm")
+    print_metrics(m)
+    stretches = stuck_stretches(ds, args.min_stuck, **opts)
+    if stretches:
+        print(f"fully stuck     {len(stretches)} stretch(es) of at least {args.min_stuck:g} s:")
+        for a, b in stretches:
+            print(f"                {a:.2f}–{b:.2f} s ({b - a:.2f} s)")
+    else:
+        print(f"fully stuck     none of at least {args.min_stuck:g} s")
+    curve = None
+    if "bit_torque" in ds:
+        curve = friction_curve(ds, window, **opts)
+        at = curve.attrs
+        print(f"breakaway torque {at['breakaway_torque_median']:.4g} N*m (median of "
+              f"{curve.sizes['stick_phase']} stick phases)")
+        print(f"slip torque     {at['slip_torque_mean']:.4g} N*m time mean, {at['slip_torque_dissipation']:.4g} N*m "
+              "dissipation-equivalent")
+        print("torque-speed curve (slip samples):")
+        print(f"  {'speed (rpm)':>12} {'torque (N*m)':>13} {'std':>7} {'samples':>8}")
+        for s, tq, sd, n in zip(curve.speed.values, curve.torque_mean.values, curve.torque_std.values,
+                                curve["count"].values):
+            if n:
+                print(f"  {s * RPM:12.1f} {tq:13.4g} {sd:7.3g} {int(n):8d}")
+    if args.plot:
+        from ..plotting.experiment import plot_analysis, save_figure
+
+        _agg()
+        fig = plot_analysis(ds, window, stretches=stretches, metrics=m, curve=curve, **opts)
+        print(f"wrote {save_figure(fig, args.plot)}")
+    return 0
+
+
+def run_identify(args) -> int:
+    from .. import load_config
+    from ..experiment.identify import DEFAULT_FEATURES, identify
+
+    ds = _read(args.file, args.channels)
+    cfg = load_config(args.model)
+    changes = parse_sets(args.set)
+    if changes:
+        cfg = cfg.replace(changes)
+    features = DEFAULT_FEATURES if args.features is None else [f.strip() for f in args.features.split(",") if f.strip()]
+    start = parse_sets(args.start)
+    window = parse_window(args.window)
+    result = identify(ds, cfg, args.fit, window=window, features=features, waveform=args.waveform,
+                      stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, settle=args.settle,
+                      start=start or None)
+    w = result.window
+    print(f"window          {w[0]:g}–{w[1]:g} s, stick tolerance {result.stick_tolerance * RPM:.3g} rpm, "
+          f"{result.measured_cycle['n_cycles']} measured cycles")
+    print(result.summary())
+    if not result.success:
+        print(f"warning: the least-squares fit did not converge ({result.message})", file=sys.stderr)
+    _write_fitted(result, args)
+    print(f"wrote {args.output}")
+    if args.plot:
+        from ..plotting.experiment import plot_identification, save_figure
+
+        _agg()
+        print(f"wrote {save_figure(plot_identification(result), args.plot)}")
+    return 0
+
+
+def _write_fitted(result, args):
+    from pathlib import Path
+
+    lines = [(f"# Fitted by `stickslip experiment identify` from {args.file}, window "
+             f"{result.window[0]:g}-{result.window[1]:g} s, starting from {args.model}."),
+             "# Fitted keys (SI values below), 1-sigma uncertainty, and how:"]
+    for k, v in result.fitted.items():
+        u = result.uncertainty[k]
+        if isinstance(v, tuple):
+            lines.append(f"#   {k} = [{', '.join(f'{x:.5g}' for x in v)}] +- [{', '.join(f'{x:.2g}' for x in u)}] "
+                         f"{result.units[k]}  ({result.method[k]})")
+        else:
+            lines.append(f"#   {k} = {v:.6g} +- {u:.3g} {result.units[k]}  ({result.method[k]})")
+    for k, v in result.operating.items():
+        lines.append(f"#   {k} = {v:.6g} N  (operating point: the window's mean measured WOB)")
+    m, s = result.measured, result.simulated
+    lines.append(f"# Residual norm {result.residual_norm:.4g} (feature sigmas). Measured vs model: period "
+                 f"{m['period']:.4g} / {s['period']:.4g} s, peak {m['bit_speed_max'] * RPM:.4g} / "
+                 f"{s['bit_speed_max'] * RPM:.4g} rpm,")
+    lines.append(f"# mean {m['bit_speed_mean'] * RPM:.4g} / {s['bit_speed_mean'] * RPM:.4g} rpm, stick fraction "
+                 f"{m['stick_fraction']:.3f} / {s['stick_fraction']:.3f} (stuck: |bit speed| <= "
+                 f"{result.stick_tolerance * RPM:.3g} rpm).")
+    text = "\n".join(lines) + "\n\n" + result.config.to_toml()
+    path = Path(args.output)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(text, encoding="utf-8")
+
+
+def run_compare(args) -> int:
+    import numpy as np
+
+    from .. import load_config
+    from ..experiment.compare import (
+        compare_bifurcation,
+        experimental_bifurcation,
+        numerical_bifurcation,
+    )
+
+    if args.windows is not None and not args.windows > 0:
+        raise ConfigError("--windows", f"must be a positive number of seconds, got {args.windows:g}")
+    runs = [_read(f, args.channels) for f in args.files]
+    cfg = load_config(args.model)
+    values = None
+    if args.values:
+        values = [v.strip() for v in args.values.split(",") if v.strip()]
+        values = [float(v) if _is_number(v) else v for v in values]
+    exp = experimental_bifurcation(runs if len(runs) > 1 else runs[0], args.vary, values, windows=args.windows,
+                                   stick_tolerance=args.stick_tolerance, cutoff=args.cutoff)
+    tol = args.stick_tolerance
+    if tol is None:
+        from ..experiment.metrics import stick_tolerance
+
+        tol = max(stick_tolerance(r, cutoff=args.cutoff) for r in runs)
+    x = exp[args.vary].values
+    if args.model_values:
+        model_values = args.model_values
+    else:
+        lo, hi = float(np.nanmin(x)), float(np.nanmax(x))
+        model_values = np.linspace(lo, hi, 21) if hi > lo else np.array([lo])
+    span = args.span or (args.windows if args.windows else 4.0)
+    num = numerical_bifurcation(cfg, args.vary, model_values, stick_tolerance=tol, settle=args.settle, span=span,
+                                scale_friction=not args.no_friction_scaling, cutoff=args.cutoff,
+                                sample_rate=float(runs[0].attrs.get("sample_rate", 1000.0)))
+    cmp = compare_bifurcation(exp, num)
+    _print_points(exp, args.vary)
+    print(f"model: {args.model}, {num.sizes[args.vary]} points, stick tolerance {_tol_rpm(tol):.3g} rpm"
+          + (", friction torques scaled with the WOB" if num.attrs.get("friction_scaled_with_wob") else ""))
+    print(f"discrepancy over {cmp['n_points']} measured points inside the model's range:")
+    print(f"  peak bit speed  RMS difference {100 * cmp['bit_speed_max_rms']:.1f} % of the mean measured peak")
+    print(f"  min bit speed   RMS difference {100 * cmp['bit_speed_min_rms']:.1f} % of the mean measured peak")
+    print(f"  mean bit speed  RMS difference {100 * cmp['bit_speed_mean_rms']:.1f} % of the mean measured peak")
+    print(f"  period          RMS relative difference {_pct(cmp['period_rms'])}")
+    print(f"  stick fraction  RMS difference {_pct(cmp['stick_fraction_rms'], 'pt')}")
+    print(f"  regime          agrees at {100 * cmp['regime_agreement']:.0f} % of the points")
+    if args.output:
+        from pathlib import Path
+
+        from ..io import save_dataset
+
+        out = Path(args.output)
+        save_dataset(exp, out)
+        model_out = out.with_name(out.stem + "_model" + (out.suffix or ".nc"))
+        save_dataset(num, model_out)
+        print(f"wrote {out} and {model_out}")
+    if args.plot:
+        from ..plotting.experiment import plot_bifurcation_comparison, save_figure
+
+        _agg()
+        fig = plot_bifurcation_comparison(exp, num, comparison=cmp)
+        print(f"wrote {save_figure(fig, args.plot)}")
+    return 0
+
+
+def _print_points(exp, key):
+    units = exp[key].attrs.get("units", "")
+    scale = RPM if units == "rad/s" else 1.0
+    shown = "rpm" if units == "rad/s" else units
+    print(f"{key + ' (' + shown + ')':>16} {'regime':>12} {'max rpm':>8} {'min rpm':>8} {'mean rpm':>8} "
+          f"{'period s':>8} {'stick':>6} {'window s':>12}")
+    for j in range(exp.sizes[key]):
+        p = exp.isel({key: j})
+        per = float(p.period)
+        print(f"{float(p[key]) * scale:16.4g} {p.regime.values!s:>12} {float(p.bit_speed_max) * RPM:8.1f} "
+              f"{float(p.bit_speed_min) * RPM:8.1f} {float(p.bit_speed_mean) * RPM:8.1f} "
+              f"{(f'{per:.3f}' if math.isfinite(per) else '-'):>8} {float(p.stick_fraction):6.2f} "
+              f"{float(p.window_start):5.1f}–{float(p.window_end):<5.1f}")
+
+
+def _tol_rpm(tol):
+    from ..experiment.metrics import _tolerance_value
+
+    return _tolerance_value(tol) * RPM
+
+
+def _pct(v, unit="%"):
+    return f"{100 * v:.1f} {unit}" if math.isfinite(v) else "-"
+
+
+def _is_number(text):
+    try:
+        float(text)
+        return True
+    except ValueError:
+        return False
+
+
+def _agg():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
