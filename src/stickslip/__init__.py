@@ -11,6 +11,7 @@ Public API (everything else is internal)::
 
 from .config import Config, load_config
 from .errors import ConfigError, DataError, StickSlipError
+from .experiment import identify, measured_metrics, read_measurement
 from .metrics import metrics
 from .sensitivity import sensitivity
 from .sweep.bifurcation import bifurcation
@@ -18,5 +19,5 @@ from .sweep.maps import stick_slip_map
 from .simulate import simulate
 
 __all__ = ["Config", "load_config", "simulate", "metrics", "bifurcation", "stick_slip_map", "sensitivity",
-           "ConfigError", "DataError", "StickSlipError"]
+           "read_measurement", "measured_metrics", "identify", "ConfigError", "DataError", "StickSlipError"]
 __version__ = "0.1.0"
