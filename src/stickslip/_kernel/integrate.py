@@ -387,27 +387,7 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
                                     and abs(sec[cur, 2] - sec[prv, 2]) <= sstol * sc[S_X]
                                     and abs(sec[cur, 3] - sec[prv, 3]) <= sstol * sc[S_W2]
                                     and abs(sec[cur, 4] - sec[prv, 4]) <= sstol * sc[S_E]):
-                                period = sec[cur, 0] - sec[prv, 0]
-                                mx = -np.inf
-                                mn = np.inf
-                                for q in range(m):
-                                    rr = (nsec - 1 - q) % NB
-                                    mx = max(mx, sec[rr, 1])
-                                    mn = min(mn, sec[rr, 7])
-                                stick = (sec[cur, 6] - sec[prv, 6]) / period
-                                # the period is the time between breakaways (a cycle of the
-                                # section may hold several, e.g. a period-doubled orbit)
-                                nb = sec[cur, 8] - sec[prv, 8]
-                                res[R_PERIOD] = period / nb if nb > 0 else period
-                                res[R_MAX] = mx
-                                res[R_MIN] = mn
-                                res[R_MEAN] = (sec[cur, 5] - sec[prv, 5]) / period
-                                res[R_STICK] = stick
-                                res[R_TSTEADY] = sec[prv, 0]
-                                if stick > 0.0 or mn <= 0.0:
-                                    res[R_REGIME] = RG_STICK_SLIP
-                                else:
-                                    res[R_REGIME] = RG_OSCILLATING
+                                _cycle_summary(sec, nsec, m, 1, res)
                                 converged = True
                                 status = ST_CONVERGED
                                 break
@@ -498,7 +478,7 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
         io += 1
 
     if status == ST_NOT_CONVERGED:
-        _summary_unconverged(sec, nsec, mode, y, t, stuck_cum, res)
+        _summary_unconverged(sec, nsec, mode, y, t, res)
     res[R_STATUS] = status
     res[R_T] = t
     res[R_NSTEPS] = nsteps
@@ -551,38 +531,41 @@ def _set_steady(res, w, t_from, regime):
 
 
 @njit(cache=True)
-def _summary_unconverged(sec, nsec, mode, y, t, stuck_cum, res):
+def _cycle_summary(sec, nsec, m, cycles, res):
+    """Metrics over the last ``m`` returns to the section, which span ``cycles`` cycles.
+
+    Extremes over those returns; mean speed Δφ1/Δt and stick fraction from the exact event data;
+    the period is the time between breakaways (a cycle may hold several, e.g. a period-doubled
+    orbit), or the cycle time when the bit never sticks.
+    """
+    cur = (nsec - 1) % NB
+    old = (nsec - 1 - m) % NB
+    span = sec[cur, 0] - sec[old, 0]
+    mx = -np.inf
+    mn = np.inf
+    for q in range(m):
+        rr = (nsec - 1 - q) % NB
+        mx = max(mx, sec[rr, 1])
+        mn = min(mn, sec[rr, 7])
+    stick = (sec[cur, 6] - sec[old, 6]) / span
+    nb = sec[cur, 8] - sec[old, 8]
+    res[R_PERIOD] = span / nb if nb > 0 else span / cycles
+    res[R_MAX] = mx
+    res[R_MIN] = mn
+    res[R_MEAN] = (sec[cur, 5] - sec[old, 5]) / span
+    res[R_STICK] = stick
+    res[R_TSTEADY] = sec[old, 0]
+    res[R_REGIME] = RG_STICK_SLIP if (stick > 0.0 or mn <= 0.0) else RG_OSCILLATING
+
+
+@njit(cache=True)
+def _summary_unconverged(sec, nsec, mode, y, t, res):
     """Best estimate over the last returns to the section when no steady state was recognised."""
     if nsec >= 2:
-        n = min(nsec, NB // 2)
-        cur = (nsec - 1) % NB
-        old = (nsec - n) % NB
-        span = sec[cur, 0] - sec[old, 0]
-        mx = -np.inf
-        mn = np.inf
-        for q in range(n - 1):
-            rr = (nsec - 1 - q) % NB
-            mx = max(mx, sec[rr, 1])
-            mn = min(mn, sec[rr, 7])
-        stick = (sec[cur, 6] - sec[old, 6]) / span
-        res[R_MAX] = mx
-        res[R_MIN] = mn
-        res[R_MEAN] = (sec[cur, 5] - sec[old, 5]) / span
-        res[R_STICK] = stick
-        res[R_TSTEADY] = sec[old, 0]
-        if stick > 0.0 or mn <= 0.0:
-            res[R_REGIME] = RG_STICK_SLIP
-            nb = sec[cur, 8] - sec[old, 8]
-            res[R_PERIOD] = span / nb if nb > 0 else span / (n - 1)
-        else:
-            res[R_REGIME] = RG_OSCILLATING
+        m = min(nsec, NB // 2) - 1
+        _cycle_summary(sec, nsec, m, m, res)
     else:
-        res[R_REGIME] = RG_STUCK if mode == STUCK else RG_STEADY
-        res[R_MAX] = y[S_W1]
-        res[R_MIN] = y[S_W1]
-        res[R_MEAN] = y[S_W1]
-        res[R_STICK] = 1.0 if mode == STUCK else 0.0
-        res[R_TSTEADY] = t
+        _set_steady(res, y[S_W1], t, RG_STUCK if mode == STUCK else RG_STEADY)
 
 
 @njit(parallel=True, cache=True)
