@@ -9,6 +9,7 @@ Public API (everything else is internal)::
     read_measurement, measured_metrics, identify   measured rig data
 """
 
+from . import accessor as _accessor  # noqa: F401  (registers ds.stickslip.plot / .save)
 from .config import Config, load_config
 from .errors import ConfigError, DataError, StickSlipError
 from .experiment import identify, measured_metrics, read_measurement

@@ -1,0 +1,66 @@
+"""``ds.stickslip``: every result dataset knows how to plot and save itself.
+
+Registered on :class:`xarray.Dataset` when :mod:`stickslip` is imported. The kind of a dataset is
+read from what it holds (a run, a sweep, a sensitivity analysis, a measurement), and ``plot``
+hands off to the matching function of :mod:`stickslip.plotting`.
+"""
+
+from __future__ import annotations
+
+import xarray as xr
+
+__all__ = ["StickSlipAccessor"]
+
+
+@xr.register_dataset_accessor("stickslip")
+class StickSlipAccessor:
+    """``ds.stickslip.kind``, ``ds.stickslip.plot(path=None, **kw)``, ``ds.stickslip.save(path)``."""
+
+    def __init__(self, ds):
+        self._ds = ds
+
+    @property
+    def kind(self) -> str:
+        """``"run"``, ``"measurement"``, ``"bifurcation"``, ``"map"``, ``"experimental bifurcation"``,
+        ``"numerical bifurcation"`` or ``"sensitivity"``."""
+        a = self._ds.attrs
+        if "title" in a and str(a["title"]).startswith("stickslip "):
+            return "map" if " x " in a["title"] else "bifurcation"
+        if a.get("kind") in ("experimental bifurcation", "numerical bifurcation"):
+            return a["kind"]
+        if "method" in a and "param" in self._ds.dims:
+            return "sensitivity"
+        if "steady_regime" in a:
+            return "run"
+        if "format" in a and "time" in self._ds.dims:
+            return "measurement"
+        raise ValueError("not a stickslip result dataset (no kind recognised from its attributes)")
+
+    def plot(self, path=None, **kw):
+        """Draw the dataset's standard figure; with ``path``, also save it (PNG). Returns the figure
+        (for a run: the list of written paths when ``path`` is a prefix, else the time-series figure)."""
+        from .plotting import experiment, runs, sensitivity, sweeps
+
+        ds, kind = self._ds, self.kind
+        if kind == "run":
+            if path is not None:
+                return runs.plot_run(ds, path)
+            return runs.plot_timeseries(ds, **kw)
+        if kind == "sensitivity":
+            return sensitivity.plot_sensitivity(ds, path, **kw)
+        fig = {
+            "bifurcation": sweeps.plot_bifurcation,
+            "map": sweeps.plot_map,
+            "measurement": experiment.plot_analysis,
+            "experimental bifurcation": experiment.plot_bifurcation_comparison,
+            "numerical bifurcation": experiment.plot_bifurcation_comparison,
+        }[kind](ds, **kw)
+        if path is not None:
+            experiment.save_figure(fig, path)
+        return fig
+
+    def save(self, path):
+        """Write to netCDF (atomically); returns the path."""
+        from .io import save_dataset
+
+        return save_dataset(self._ds, path)
