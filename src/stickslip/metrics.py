@@ -29,8 +29,9 @@ METRIC_KEYS = ("regime", "period", "bit_speed_max", "bit_speed_min", "bit_speed_
 
 
 def severity(regime, w_max, w_min, w_mean) -> float:
-    """Stick-slip severity ``(Ω_max − Ω_min) / (2 Ω_mean)``; NaN when the bit does not turn."""
-    if regime == "stuck" or not (w_mean > 0):
+    """Stick-slip severity ``(Ω_max − Ω_min) / (2 Ω_mean)``; NaN when the bit does not turn or the
+    regime is unknown."""
+    if regime in ("stuck", "unknown") or not (w_mean > 0):
         return math.nan
     if regime == "steady":
         return 0.0

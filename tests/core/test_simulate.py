@@ -110,3 +110,17 @@ def test_cli_simulate_writes_outputs(full_scale_path, tmp_path, capsys):
     ds = xr.open_dataset(out)
     assert "bit.wob" in ds.attrs["config"] or "wob" in ds.attrs["config"]
     ds.close()
+
+
+def test_unstable_equilibrium_start_is_not_called_steady(full_scale_path):
+    """Started exactly at the (unstable) equilibrium inside the stick-slip range, the run never
+    leaves it without a perturbation: reported as not converged with an unknown regime."""
+    cfg = ss.load_config(full_scale_path).replace({"simulation.initial": "equilibrium", "top_drive.speed": "30 rpm",
+                                                    "simulation.duration": 60.0})
+    ds = ss.simulate(cfg)
+    m = ss.metrics(ds)
+    assert ds.attrs["status"] == "not converged"
+    assert m["regime"] == "unknown" and math.isnan(m["severity"])
+    # inside the bistable range the same start is a stable steady state
+    m60 = ss.metrics(ss.simulate(cfg.replace({"top_drive.speed": "60 rpm"})))
+    assert m60["regime"] == "steady"

@@ -29,7 +29,7 @@ from .friction import static_torque
 from .layout import (
     AUTO, G_MAXSTEPS, I_W, G_RTOL, G_SE, G_SETTLE, G_SSTOL, G_STOP, G_SW, G_SX, G_TAU, I_TOP, NR, NS,
     R_MAX, R_MEAN, R_MIN, R_MODE, R_NSTEPS, R_PERIOD, R_REGIME, R_STATUS, R_STICK, R_T, R_TSTEADY,
-    R_Y, RG_OSCILLATING, RG_STEADY, RG_STICK_SLIP, RG_STUCK, S_E, S_PHI, S_W1, S_W2, S_X,
+    R_Y, RG_OSCILLATING, RG_STEADY, RG_STICK_SLIP, RG_STUCK, RG_UNKNOWN, S_E, S_PHI, S_W1, S_W2, S_X,
     ST_CONVERGED, ST_FAIL_NONFINITE, ST_FAIL_STEP, ST_FAIL_STEPS, ST_NOT_CONVERGED, STUCK, TOP_MOTOR,
     TOP_PI, TOP_SPEED,
 )
@@ -196,6 +196,40 @@ def _jacobian(P, tw, tT, mode, y, sc, idx, n, J, F):
 
 
 @njit(cache=True)
+def _solve_in_place(A, b, n):
+    """Solve A x = b (n ≤ 4) by Gaussian elimination with partial pivoting; x overwrites b.
+    Returns False if A is singular to working precision (A is destroyed)."""
+    scale = 0.0
+    for i in range(n):
+        for j in range(n):
+            scale = max(scale, abs(A[i, j]))
+    if scale == 0.0:
+        return False
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > abs(A[p, c]):
+                p = r
+        if abs(A[p, c]) <= 1e-13 * scale:
+            return False
+        if p != c:
+            for j in range(n):
+                A[c, j], A[p, j] = A[p, j], A[c, j]
+            b[c], b[p] = b[p], b[c]
+        for r in range(c + 1, n):
+            m = A[r, c] / A[c, c]
+            for j in range(c, n):
+                A[r, j] -= m * A[c, j]
+            b[r] -= m * b[c]
+    for c in range(n - 1, -1, -1):
+        acc = b[c]
+        for j in range(c + 1, n):
+            acc -= A[c, j] * b[j]
+        b[c] = acc / A[c, c]
+    return True
+
+
+@njit(cache=True)
 def steady_equilibrium(P, tw, tT, mode, y, sc, tau):
     """Newton solve of f(y) = 0 in slip ``mode`` from a nearby state; stability of the solution.
 
@@ -219,9 +253,10 @@ def steady_equilibrium(P, tw, tT, mode, y, sc, tau):
             ok = True
             break
         _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
-        dx = np.linalg.solve(J, -f)
+        if not _solve_in_place(J, f, n):
+            return False, False, yeq  # singular: no isolated equilibrium (e.g. free rotation)
         for r in range(n):
-            yeq[idx[r]] += dx[r]
+            yeq[idx[r]] -= f[r]
     s = 1.0 if mode > 0 else -1.0
     if not ok or s * yeq[S_W1] <= 0.0:
         return False, False, yeq
@@ -478,7 +513,7 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
         io += 1
 
     if status == ST_NOT_CONVERGED:
-        _summary_unconverged(sec, nsec, mode, y, t, res)
+        _summary_unconverged(P, tw, tT, sc, tau, sec, nsec, mode, y, t, res)
     res[R_STATUS] = status
     res[R_T] = t
     res[R_NSTEPS] = nsteps
@@ -559,13 +594,22 @@ def _cycle_summary(sec, nsec, m, cycles, res):
 
 
 @njit(cache=True)
-def _summary_unconverged(sec, nsec, mode, y, t, res):
-    """Best estimate over the last returns to the section when no steady state was recognised."""
+def _summary_unconverged(P, tw, tT, sc, tau, sec, nsec, mode, y, t, res):
+    """Best estimate over the last returns to the section when no steady state was recognised.
+
+    With fewer than two returns the run is still in its transient, or sits at an equilibrium: a
+    stable one it has not settled on for long enough is reported steady; an unstable one (e.g. an
+    "equilibrium" start inside the stick-slip range, never left for want of a perturbation) is
+    reported with regime unknown.
+    """
     if nsec >= 2:
         m = min(nsec, NB // 2) - 1
         _cycle_summary(sec, nsec, m, m, res)
+    elif mode == STUCK:
+        _set_steady(res, 0.0, t, RG_STUCK)
     else:
-        _set_steady(res, y[S_W1], t, RG_STUCK if mode == STUCK else RG_STEADY)
+        ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, y, sc, tau)
+        _set_steady(res, y[S_W1], t, RG_STEADY if (stable or not ok) else RG_UNKNOWN)
 
 
 @njit(parallel=True, cache=True)
