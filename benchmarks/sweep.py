@@ -15,8 +15,9 @@ Timings: engine and numbalsoda best of 3 (2) repeats, the scipy loop the mean ov
   from the samples of the last 150 s (``stickslip.metrics.sampled_metrics``) — a Python loop over points;
 * numbalsoda (if installed): the same smoothed model and metrics, compiled LSODA called in a numba
   prange loop;
-* accuracy of each against an independent tight-tolerance reference written here: scipy DOP853,
-  rtol 1e-12, terminal events at every stick/slip switch, maxima of Ω1 located as events.
+* accuracy of each against the independent tight-tolerance reference of the test suite
+  (tests/reference.py, sharing no code with the kernel): scipy DOP853, rtol 1e-12, terminal events at
+  every stick/slip switch, maxima of Ω1 located as events.
 
 Not part of the test suite.
 """
@@ -36,6 +37,11 @@ from scipy.integrate import solve_ivp
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
+# The accuracy reference is the test suite's one verification reference, tests/reference.py (scipy
+# DOP853 with events, independent of the kernel), imported from there rather than written again.
+sys.path.insert(0, str(ROOT / "tests"))
+
+from reference import last_cycle, reference_run
 
 import stickslip
 from stickslip.metrics import sampled_metrics
@@ -54,69 +60,6 @@ def model(cfg):
     f = p.friction
     return {"J1": p.bit_inertia, "k": p.stiffness, "C1": p.bit_damping, "Cs": p.string_damping, "W": p.surface_speed,
                 "WR": f.wob * f.radius, "mus": f.static_coefficient, "muc": f.dynamic_coefficient, "gamma": f.decay}
-
-
-def tdyn(m, w):
-    return m["WR"] * (m["muc"] + (m["mus"] - m["muc"]) * math.exp(-m["gamma"] * w))
-
-
-# ------------------------------------------------------------------ reference (independent)
-def reference(m, t_end=T_END, rtol=1e-12):
-    """Event-driven DOP853 from rest: (peak, period) of the last complete stick-slip cycle."""
-    J1, k, C1, Cs, W = m["J1"], m["k"], m["C1"], m["Cs"], m["W"]
-    Ts = m["WR"] * m["mus"]
-
-    def rhs(t, y, s):  # y = (φ1, twist, Ω1)
-        x, w1 = y[1], y[2]
-        d = np.zeros(3)
-        d[1] = W - w1
-        if s != 0:
-            d[0] = w1
-            d[2] = (k * x + Cs * (W - w1) - C1 * w1 - s * tdyn(m, abs(w1))) / J1
-        return d
-
-    def hold(y):
-        return k * y[1] + Cs * W
-
-    y = np.zeros(3)
-    s = 0 if abs(hold(y)) <= Ts else 1
-    t = 0.0
-    breaks, peaks = [], []
-    atol = rtol * np.array([1.0, Ts / k, W])
-    while t < t_end:
-        if s == 0:
-            def ev(t, y):
-                return abs(hold(y)) - Ts
-            ev.terminal, ev.direction = True, 1
-            evs = [ev]
-        else:
-            def ev(t, y, s=s):
-                return s * y[2]
-            ev.terminal, ev.direction = True, -1
-
-            def acc(t, y, s=s):
-                return rhs(t, y, s)[2]
-            acc.terminal, acc.direction = False, -1
-            evs = [ev, acc]
-        sol = solve_ivp(lambda t, y, s=s: rhs(t, y, s), (t, t_end), y, method="DOP853", rtol=rtol, atol=atol,
-                        events=evs)
-        if s > 0:
-            peaks += [(te, ye[2]) for te, ye in zip(sol.t_events[1], sol.y_events[1])]
-        if sol.status == 1 and sol.t_events[0].size:
-            te, ye = sol.t_events[0][0], sol.y_events[0][0].copy()
-            if s == 0:
-                s = int(np.sign(hold(ye)))
-                breaks.append(te)
-            else:
-                ye[2] = 0.0
-                s = 0 if abs(hold(ye)) <= Ts else int(np.sign(hold(ye)))
-            t, y = te, ye
-        else:
-            t, y = sol.t[-1], sol.y[:, -1]
-    t0, t1 = breaks[-2], breaks[-1]
-    pk = np.array(peaks)
-    sel = (pk[:, 0] > t0) & (pk[:, 0] < t1)
-    return float(pk[sel, 1].max()), float(t1 - t0)
 
 
 # ------------------------------------------------------------------ what a user writes first
@@ -196,8 +139,9 @@ def main(argv=None):
     print(f"point: {CONFIG.name}, 60 rpm, WOB 100 kN, {T_END:g} s from rest (stick-slip)\n")
 
     t0 = time.perf_counter()
-    ref_peak, ref_period = reference(m)
+    ref = last_cycle(reference_run(cfg, T_END))
     t_ref = time.perf_counter() - t0
+    ref_peak, ref_period = ref["bit_speed_max"], ref["period"]
 
     # engine: warm (compile or load the cache), then time
     run_points(cfg, [{}] * 4)

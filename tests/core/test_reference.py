@@ -1,14 +1,13 @@
-"""The kernel against an independent event-driven scipy integration (DOP853, rtol 1e-12).
+"""The kernel against the independent event-driven scipy reference (tests/reference.py: DOP853, rtol 1e-12).
 
 Pavone friction with damping, in each top-drive mode, and the test rig.
 """
 
-
 import numpy as np
 import pytest
+from reference import reference_run
 
 import stickslip as ss
-from reference import reference_run
 
 
 def pavone_cfg(mode, duration=60.0):
@@ -25,36 +24,18 @@ def pavone_cfg(mode, duration=60.0):
     return cfg
 
 
-def ref_params(cfg_obj):
-    p = cfg_obj.params
-    f = p.friction
-    d = {"k": p.stiffness, "J1": p.bit_inertia, "J2": p.top_inertia, "C1": p.bit_damping,
-         "Cs": p.string_damping, "C2": p.top_damping}
-    if cfg_obj.model == "drill_string":
-        d.update(top=p.top_mode, T2=p.surface_torque, W=p.surface_speed, kp=p.kp, ki=p.ki)
-    else:
-        d.update(top="motor", R=p.resistance, L=p.inductance, ke=p.voltage_constant, kT=p.torque_constant,
-                 Tf=p.friction_torque, V=p.voltage)
-    if hasattr(f, "decay"):
-        d["friction"] = {"law": "pavone", "wob": f.wob, "radius": f.radius, "mus": f.static_coefficient,
-                         "muc": f.dynamic_coefficient, "gamma": f.decay}
-    else:
-        d["friction"] = {"law": "coulomb", "Ts": f.static_torque, "Td": f.dynamic_torque}
-    return d
-
-
 @pytest.mark.parametrize("mode", ["speed", "torque", "pi"])
 def test_pavone_with_damping_matches_reference(mode):
     cfg = ss.load_config(pavone_cfg(mode))
     ds = ss.simulate(cfg)
     t = ds.time.values
-    tr, Y, M = reference_run(ref_params(cfg), t[-1], t)
-    assert tr.size == t.size
-    scale_w = float(np.max(np.abs(Y[:, 2])))
-    np.testing.assert_allclose(ds.bit_speed.values, Y[:, 2], atol=1e-6 * scale_w)
-    np.testing.assert_allclose(ds.top_speed.values, Y[:, 3], atol=1e-6 * scale_w)
-    np.testing.assert_allclose(ds.twist.values, Y[:, 1] - Y[:, 0], atol=1e-6 * np.max(np.abs(Y[:, 1] - Y[:, 0])))
-    assert np.mean(ds.stuck.values == (M == 0)) > 0.995  # samples right at a switch may differ
+    ref = reference_run(cfg, t[-1], t)
+    assert ref.time.size == t.size
+    scale_w = float(np.max(np.abs(ref.bit_speed)))
+    np.testing.assert_allclose(ds.bit_speed.values, ref.bit_speed, atol=1e-6 * scale_w)
+    np.testing.assert_allclose(ds.top_speed.values, ref.top_speed, atol=1e-6 * scale_w)
+    np.testing.assert_allclose(ds.twist.values, ref.twist, atol=1e-6 * np.max(np.abs(ref.twist)))
+    assert np.mean(ds.stuck.values == (ref.mode == 0)) > 0.995  # samples right at a switch may differ
 
 
 RIG_PAVONE = {"friction.law": "pavone", "friction.static_coefficient": 0.068,
@@ -67,11 +48,11 @@ def test_rig_matches_reference(rig_path, law):
                                             "simulation.rtol": 1e-11, **(RIG_PAVONE if law == "pavone" else {})})
     ds = ss.simulate(cfg)
     t = ds.time.values
-    tr, Y, M = reference_run(ref_params(cfg), t[-1], t)
-    scale_w = float(np.max(np.abs(Y[:, 2])))
-    np.testing.assert_allclose(ds.bit_speed.values, Y[:, 2], atol=1e-6 * scale_w)
-    np.testing.assert_allclose(ds.top_speed.values, Y[:, 3], atol=1e-6 * scale_w)
-    np.testing.assert_allclose(ds.current.values, Y[:, 4], atol=1e-6 * np.max(np.abs(Y[:, 4])))
+    ref = reference_run(cfg, t[-1], t)
+    scale_w = float(np.max(np.abs(ref.bit_speed)))
+    np.testing.assert_allclose(ds.bit_speed.values, ref.bit_speed, atol=1e-6 * scale_w)
+    np.testing.assert_allclose(ds.top_speed.values, ref.top_speed, atol=1e-6 * scale_w)
+    np.testing.assert_allclose(ds.current.values, ref.current, atol=1e-6 * np.max(np.abs(ref.current)))
     assert ss.metrics(ds)["regime"] == "stick-slip"
 
 

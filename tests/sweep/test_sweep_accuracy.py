@@ -1,8 +1,9 @@
 """Accuracy of the sweep engine: a closed-form bifurcation, and an independent scipy reference.
 
-The reference below is written again from the equations of motion (paper eq. 1 and 8–9 in the
-package's physical form), sharing no code with the compiled kernel: scipy's DOP853 at rtol 1e-12
-with terminal events at every stick/slip switch and the maxima of the bit speed located as events.
+The reference is the project's one verification reference, tests/reference.py: written again from
+the equations of motion (paper eq. 1 and 8–9 in the package's physical form), sharing no code with
+the compiled kernel: scipy's DOP853 at rtol 1e-12 with terminal events at every stick/slip switch
+and the maxima of the bit speed located as events.
 """
 
 from __future__ import annotations
@@ -12,11 +13,12 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from scipy.integrate import solve_ivp
+from conftest import coulomb_cycle
+from reference import last_cycle, reference_run
 from scipy.optimize import brentq
 
 import stickslip
-from stickslip.params import Coulomb, DrillString
+from stickslip.params import DrillString
 from stickslip.sweep.bifurcation import bifurcation
 from stickslip.sweep.runner import run_points
 
@@ -27,16 +29,6 @@ RPM = math.pi / 30.0
 
 
 # ------------------------------------------------------------------ closed form
-def coulomb_cycle(k, J1, Ts, Td, v):
-    w = math.sqrt(k / J1)
-    y0 = (Ts - Td) / k
-    psi = math.atan2(v / w, y0)
-    peak = v + math.sqrt((Ts - Td) ** 2 / (k * J1) + v**2)
-    stick = 2.0 * (Ts - Td) / (k * v)
-    slip = (math.pi + 2.0 * psi) / w
-    return peak, stick + slip, stick
-
-
 def test_closed_form_coulomb_bifurcation():
     """Undamped Coulomb cycle: peak bit speed and period against the imposed RPM, 1e-6 relative."""
     k, J1, Ts, Td = 500.0, 400.0, 12e3, 8e3
@@ -49,10 +41,11 @@ def test_closed_form_coulomb_bifurcation():
     assert ds["top_drive.speed"].attrs["units"] == "rad/s"
     np.testing.assert_allclose(ds["top_drive.speed"].values, np.array(rpm) * RPM, rtol=1e-14)
     assert (ds.status == "converged").all() and (ds.regime == "stick-slip").all()
-    exact = np.array([coulomb_cycle(k, J1, Ts, Td, r * RPM) for r in rpm])
-    np.testing.assert_allclose(ds.bit_speed_max.values, exact[:, 0], rtol=1e-6)
-    np.testing.assert_allclose(ds.period.values, exact[:, 1], rtol=1e-6)
-    np.testing.assert_allclose(ds.stick_fraction.values, exact[:, 2] / exact[:, 1], rtol=1e-6)
+    exact = [coulomb_cycle(k, J1, Ts, Td, r * RPM) for r in rpm]
+    peak, period, stick = (np.array([c[key] for c in exact]) for key in ("peak", "period", "stick"))
+    np.testing.assert_allclose(ds.bit_speed_max.values, peak, rtol=1e-6)
+    np.testing.assert_allclose(ds.period.values, period, rtol=1e-6)
+    np.testing.assert_allclose(ds.stick_fraction.values, stick / period, rtol=1e-6)
     np.testing.assert_allclose(ds.bit_speed_mean.values, np.array(rpm) * RPM, rtol=1e-6)
     assert np.all(np.abs(ds.bit_speed_min.values) <= 1e-9)
     # the bifurcation itself: the peak grows with the RPM (monotone, as the closed form)
@@ -60,101 +53,6 @@ def test_closed_form_coulomb_bifurcation():
 
 
 # ------------------------------------------------------------------ independent reference
-def reference(config, t_end, rtol=1e-12):
-    """Event-driven scipy run from rest; returns breakaways (t, φ1, stuck time), maxima (t, Ω1), final state."""
-    cfg = stickslip.load_config(config)
-    p = cfg.params
-    J1, k, C1, Cs, C2 = p.bit_inertia, p.stiffness, p.bit_damping, p.string_damping, p.top_damping
-    f = p.friction
-    if isinstance(f, Coulomb):
-        Ts = f.static_torque
-
-        def tdyn(w):
-            return f.dynamic_torque
-    else:
-        WR, mus, muc, gam = f.wob * f.radius, f.static_coefficient, f.dynamic_coefficient, f.decay
-        Ts = WR * mus
-
-        def tdyn(w):
-            return WR * (muc + (mus - muc) * math.exp(-gam * w))
-    top = "motor" if not isinstance(p, DrillString) else p.top_mode
-
-    def rhs(t, y, s):
-        x, w1, w2, e = y[1], y[2], y[3], y[4]
-        ts = k * x + Cs * (w2 - w1)
-        d = np.zeros(5)
-        if s != 0:
-            d[0] = w1
-            d[2] = (ts - C1 * w1 - s * tdyn(abs(w1))) / J1
-        d[1] = w2 - w1
-        if top == "torque":
-            d[3] = (p.surface_torque - C2 * w2 - ts) / p.top_inertia
-        elif top == "pi":
-            d[3] = (p.kp * (p.surface_speed - w2) + p.ki * e - C2 * w2 - ts) / p.top_inertia
-            d[4] = p.surface_speed - w2
-        elif top == "motor":
-            d[3] = (p.torque_constant * e - C2 * w2 - p.friction_torque - ts) / p.top_inertia
-            d[4] = (p.voltage - p.resistance * e - p.voltage_constant * w2) / p.inductance
-        return d
-
-    def hold(y):
-        return k * y[1] + Cs * y[3]
-
-    y = np.zeros(5)
-    if top == "speed":
-        y[3] = p.surface_speed
-    s = 0 if abs(hold(y)) <= Ts else int(np.sign(hold(y)))
-    t, stuck_time = 0.0, 0.0
-    breaks, maxima = [], []
-    wsc = max(abs(getattr(p, "surface_speed", 0.0)), 1.0)
-    atol = rtol * np.array([1.0, Ts / k, wsc, wsc, 1.0])
-    while t < t_end:
-        if s == 0:
-            def ev(t, y):
-                return abs(hold(y)) - Ts
-            ev.terminal, ev.direction = True, 1
-            evs = [ev]
-        else:
-            def ev(t, y, s=s):
-                return s * y[2]
-            ev.terminal, ev.direction = True, -1
-
-            def acc(t, y, s=s):
-                return rhs(t, y, s)[2]
-            acc.terminal, acc.direction = False, -1
-            evs = [ev, acc]
-        sol = solve_ivp(lambda t, y, s=s: rhs(t, y, s), (t, t_end), y, method="DOP853", rtol=rtol, atol=atol,
-                        events=evs)
-        if s > 0:
-            maxima += [(te, ye[2]) for te, ye in zip(sol.t_events[1], sol.y_events[1])]
-        if sol.status == 1 and sol.t_events[0].size:
-            te, ye = sol.t_events[0][0], sol.y_events[0][0].copy()
-            if s == 0:
-                stuck_time += te - t
-                s = int(np.sign(hold(ye)))
-                breaks.append((te, ye[0], stuck_time))
-            else:
-                ye[2] = 0.0
-                s = 0 if abs(hold(ye)) <= Ts else int(np.sign(hold(ye)))
-            t, y = te, ye
-        else:
-            if s == 0:
-                stuck_time += sol.t[-1] - t
-            t, y = sol.t[-1], sol.y[:, -1]
-    return np.array(breaks), np.array(maxima), y
-
-
-def reference_cycle(config, t_end):
-    """Peak, period, mean speed and stick fraction of the last complete stick-slip cycle."""
-    b, mx, _ = reference(config, t_end)
-    assert len(b) >= 4, "reference: no sustained stick-slip"
-    t0, t1 = b[-2, 0], b[-1, 0]
-    sel = (mx[:, 0] > t0) & (mx[:, 0] < t1)
-    T = t1 - t0
-    return {"bit_speed_max": mx[sel, 1].max(), "period": T, "bit_speed_mean": (b[-1, 1] - b[-2, 1]) / T,
-            "stick_fraction": (b[-1, 2] - b[-2, 2]) / T}
-
-
 STICK_SLIP = [  # (config, changes, reference duration s)
     pytest.param(FULL, {"top_drive.speed": "60 rpm"}, 100, id="speed-60rpm-100kN"),
     pytest.param(FULL, {"top_drive.speed": "30 rpm", "bit.wob": "150 kN"}, 120, id="speed-30rpm-150kN"),
@@ -173,7 +71,7 @@ STICK_SLIP = [  # (config, changes, reference duration s)
 def test_stick_slip_against_reference(path, changes, t_end):
     """Peak bit speed, period, mean speed and stick fraction within 1e-4 of the reference."""
     cfg = stickslip.load_config(path).replace(changes)
-    ref = reference_cycle(cfg, t_end)
+    ref = last_cycle(reference_run(cfg, t_end))
     out = run_points(cfg, [{}])
     assert out["status"][0] == "converged" and out["regime"][0] == "stick-slip"
     for key, want in ref.items():
