@@ -4,8 +4,14 @@ from pathlib import Path
 import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
+REPO = ROOT
 EXAMPLES = ROOT / "examples"
 SHARED_DATA = ROOT.parent / "shared" / "data"
+RIG = EXAMPLES / "test_rig.toml"
+RIG_MAP = EXAMPLES / "rig_channels.toml"
+REAL = SHARED_DATA / "175_completo.mat"  # the measured UFRJ rig run (../shared/data)
+EXCERPT = ROOT / "tests" / "data" / "rig_175_excerpt_1-3s.csv"
+RPM = math.pi / 30.0
 
 
 def coulomb_cycle(k, J1, Ts, Td, v):

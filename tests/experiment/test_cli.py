@@ -2,21 +2,12 @@
 
 from __future__ import annotations
 
-import math
-from pathlib import Path
-
 import pytest
+from conftest import EXCERPT, REAL, RIG, RIG_MAP
 
 from stickslip import load_config, simulate
 from stickslip.cli import main
 from stickslip.experiment.synthetic import synthesize, write_measurement
-
-REPO = Path(__file__).resolve().parents[2]
-RIG = REPO / "examples" / "test_rig.toml"
-RIG_MAP = REPO / "examples" / "rig_channels.toml"
-REAL = REPO.parent / "shared" / "data" / "175_completo.mat"
-EXCERPT = REPO / "tests" / "data" / "rig_175_excerpt_1-3s.csv"
-RPM = math.pi / 30.0
 
 
 @pytest.fixture(scope="module")

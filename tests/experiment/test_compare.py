@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import math
-from pathlib import Path
-
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import REAL, RIG, RIG_MAP
 
 from stickslip import load_config, simulate
 from stickslip.errors import ConfigError, DataError
@@ -18,11 +16,6 @@ from stickslip.experiment.compare import (
     split_windows,
 )
 
-REPO = Path(__file__).resolve().parents[2]
-RIG = REPO / "examples" / "test_rig.toml"
-RIG_MAP = REPO / "examples" / "rig_channels.toml"
-REAL = REPO.parent / "shared" / "data" / "175_completo.mat"
-RPM = math.pi / 30.0
 VOLTAGES = [9.0, 11.0, 12.8]
 
 

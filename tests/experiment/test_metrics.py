@@ -2,12 +2,10 @@
 
 from __future__ import annotations
 
-import math
-from pathlib import Path
-
 import numpy as np
 import pytest
 import xarray as xr
+from conftest import EXCERPT, REAL, RIG, RIG_MAP, RPM
 
 from stickslip import load_config, metrics, simulate
 from stickslip.errors import ConfigError, DataError
@@ -22,12 +20,6 @@ from stickslip.experiment.metrics import (
 )
 from stickslip.metrics import METRIC_KEYS
 
-REPO = Path(__file__).resolve().parents[2]
-RIG = REPO / "examples" / "test_rig.toml"
-RIG_MAP = REPO / "examples" / "rig_channels.toml"
-REAL = REPO.parent / "shared" / "data" / "175_completo.mat"
-EXCERPT = REPO / "tests" / "data" / "rig_175_excerpt_1-3s.csv"
-RPM = math.pi / 30.0
 TS, TD = 3.0, 2.0  # the rig example's Coulomb torques
 
 

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import EXCERPT, REAL, RIG_MAP, RPM
 
 from stickslip.errors import DataError
 from stickslip.experiment.channels import (
@@ -18,12 +19,6 @@ from stickslip.experiment.channels import (
     unit_scale,
 )
 from stickslip.experiment.readers import derive_speed, detect_dropouts, read_measurement
-
-REPO = Path(__file__).resolve().parents[2]
-RIG_MAP = REPO / "examples" / "rig_channels.toml"
-REAL = REPO.parent / "shared" / "data" / "175_completo.mat"
-EXCERPT = REPO / "tests" / "data" / "rig_175_excerpt_1-3s.csv"
-RPM = math.pi / 30.0
 
 
 def simple_map(**extra):
