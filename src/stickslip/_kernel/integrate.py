@@ -361,18 +361,26 @@ def integrate(P, tw, tT, y0, mode0, t_end, G, out_t, out_y, out_tb, out_tt, out_
         nsteps += 1
 
         # ---- events inside the accepted step
+        # (the switching function is also checked at mid-step, so that a crossing and return inside
+        # one step — a brief breakaway or a grazing stop — is not stepped over)
         th_ev = 2.0
         if mode == STUCK:
             g1 = abs(stuck_torque(P, ynew)) - Ts
-            if g1 > 0.0:
-                g0 = abs(stuck_torque(P, y)) - Ts
-                th_ev = _locate(EV_BREAK, P, tw, tT, mode, y, K, hh, 0.0, min(g0, 0.0), 1.0, g1, ytmp, dtmp)
+            gm = _event(EV_BREAK, P, tw, tT, mode, y, K, hh, 0.5, ytmp, dtmp)
+            g0 = min(abs(stuck_torque(P, y)) - Ts, 0.0)
+            if gm > 0.0:
+                th_ev = _locate(EV_BREAK, P, tw, tT, mode, y, K, hh, 0.0, g0, 0.5, gm, ytmp, dtmp)
+            elif g1 > 0.0:
+                th_ev = _locate(EV_BREAK, P, tw, tT, mode, y, K, hh, 0.5, gm, 1.0, g1, ytmp, dtmp)
         else:
             s = 1.0 if mode > 0 else -1.0
             g1 = s * ynew[S_W1]
-            if g1 < 0.0:
-                g0 = s * y[S_W1]
-                th_ev = _locate(EV_ZERO, P, tw, tT, mode, y, K, hh, 0.0, max(g0, 0.0), 1.0, g1, ytmp, dtmp)
+            gm = _event(EV_ZERO, P, tw, tT, mode, y, K, hh, 0.5, ytmp, dtmp)
+            g0 = max(s * y[S_W1], 0.0)
+            if gm < 0.0:
+                th_ev = _locate(EV_ZERO, P, tw, tT, mode, y, K, hh, 0.0, g0, 0.5, gm, ytmp, dtmp)
+            elif g1 < 0.0:
+                th_ev = _locate(EV_ZERO, P, tw, tT, mode, y, K, hh, 0.5, gm, 1.0, g1, ytmp, dtmp)
             # extremum of Ω1 before the event (or the step end)
             a0 = K[0, S_W1]
             if th_ev <= 1.0:
