@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib
 import math
 
 import numpy as np
@@ -77,10 +76,3 @@ def test_critical_rpm_needs_an_imposed_speed():
     cfg = load_config(FULL).replace({"top_drive.mode": "torque"})
     with pytest.raises(ConfigError, match="top_drive.mode = 'speed' or 'pi'"):
         sensitivity(cfg, {"bit.wob": (8e4, 1.2e5)}, output="critical_rpm", method="oat")
-
-
-def test_scheduler_refused_when_the_runner_has_none(monkeypatch):
-    ev = importlib.import_module("stickslip.sensitivity.evaluate")
-    monkeypatch.setattr(ev, "run_points", lambda config, points, *, initial="rest", chains=None: None)
-    with pytest.raises(ConfigError, match="does not accept a scheduler"):
-        sensitivity(RIG, {"motor.voltage": (10, 14)}, output="severity", method="oat", n=3, scheduler="tcp://x:1")

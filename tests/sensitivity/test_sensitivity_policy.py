@@ -21,7 +21,7 @@ def fake_runner(monkeypatch, status_of, value_of=None):
     """Replace the sweep runner by a formula: status and output decided per point."""
     calls = []
 
-    def run_points(config, points, *, initial="rest", chains=None, scheduler=None):
+    def run_many(config, points, *, initial="rest", scheduler=None, progress=None, **kw):
         calls.append({"n": len(points), "scheduler": scheduler})
         st = np.array([status_of(p) for p in points], dtype=object)
         y = np.array([value_of(p) if value_of else 1.0 for p in points], float)
@@ -30,7 +30,7 @@ def fake_runner(monkeypatch, status_of, value_of=None):
         return {k: y.copy() for k in ("severity", "bit_speed_max", "bit_speed_min", "bit_speed_mean",
                                        "stick_fraction", "period")} | {"status": st.astype(str), "regime": reg}
 
-    monkeypatch.setattr(evaluate_mod, "run_points", run_points)
+    monkeypatch.setattr(evaluate_mod, "run_many", run_many)
     return calls
 
 

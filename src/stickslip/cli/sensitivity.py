@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import math
 
 from .common import parse_sets
@@ -24,6 +25,10 @@ def register(sub):
     p.add_argument("-o", dest="file", metavar="FILE", help="write the result dataset (netCDF)")
     p.add_argument("--plot", metavar="PNG", help="write the method's figure")
     p.add_argument("--scheduler", metavar="ADDRESS", help="dask scheduler address for the sweep runner")
+    p.add_argument("--resume", action="store_true",
+                   help="continue an interrupted analysis from its checkpoint (FILE.checkpoint, needs -o FILE)")
+    p.add_argument("--progress", action=argparse.BooleanOptionalAction, default=None,
+                   help="progress bar (default: when stderr is a terminal)")
     p.add_argument("--nan-policy", default="drop", metavar="drop|zero|VALUE",
                    help="NaN outputs of converged runs (stuck bit, no period): drop their block (default) or replace")
     p.add_argument("--rpm-range", metavar="LOW:HIGH", help="critical_rpm: speed grid, e.g. '20 rpm:200 rpm' "
@@ -52,14 +57,20 @@ def run(args) -> int:
     changes = parse_sets(args.set)
     if changes:
         cfg = cfg.replace(changes)
+    if args.resume and not args.file:
+        raise ConfigError("--resume", "needs -o FILE (the checkpoint is FILE.checkpoint)")
+    from ..sweep.store import default_store, discard
+
+    store = default_store(args.file) if args.file else None
     ds = sensitivity(cfg, params, output=args.variable, method=args.method, n=args.n, seed=args.seed,
                      nan_policy=args.nan_policy, rpm_range=args.rpm_range, rpm_points=args.rpm_points,
-                     scheduler=args.scheduler)
+                     scheduler=args.scheduler, progress=args.progress, store=store, resume=args.resume)
     print_result(ds)
     if args.file:
         from ..io import save_dataset
 
         save_dataset(ds, args.file)
+        discard(store)
         print(f"wrote {args.file}")
     if args.plot:
         from ..plotting.sensitivity import plot_sensitivity

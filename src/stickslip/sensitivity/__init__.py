@@ -56,8 +56,8 @@ METHODS = ("sobol", "morris", "oat")
 
 
 def sensitivity(config, params, output="severity", method="sobol", n=None, seed=0, *, nan_policy="drop",
-                rpm_range=None, rpm_points=15, refine=4, scheduler=None, conf_level=0.95,
-                num_resamples=100):
+                rpm_range=None, rpm_points=15, refine=4, scheduler=None, progress=None, store=None,
+                resume=False, conf_level=0.95, num_resamples=100):
     """Sensitivity of a steady-state output to uncertain config values.
 
     Parameters
@@ -81,8 +81,16 @@ def sensitivity(config, params, output="severity", method="sobol", n=None, seed=
         ``critical_rpm`` only: the speed grid (``(low, high)``, SI or unit strings such as
         ``("20 rpm", "200 rpm")``; volts for the rig; default 0.2–3 × nominal), its number of
         values, and the bisection steps refining the bracket (each halves it).
-    scheduler : str, optional
-        Passed to the sweep runner (a dask scheduler address).
+    scheduler : str, distributed.Client or cluster, optional
+        Run the samples' blocks on a dask.distributed cluster (default: the local cores).
+    progress : bool, optional
+        Show a progress bar (default: when stderr is a terminal).
+    store : path, optional
+        Checkpoint folder: finished blocks are saved there as they complete, so that an
+        interrupted analysis resumes with ``resume=True`` and loses no finished point. The CLI
+        puts it next to ``-o FILE`` (``FILE.checkpoint``) and removes it once FILE is written.
+    resume : bool
+        Continue the analysis checkpointed in ``store``.
     conf_level, num_resamples
         Bootstrap confidence level and resamples of the SALib analyses.
 
@@ -122,8 +130,8 @@ def sensitivity(config, params, output="severity", method="sobol", n=None, seed=
                  "rpm_points": int(rpm_points), "refine": int(refine)}
 
     X, _ = sample(method, plist, n, int(seed))
-    Y, status, regime = evaluate(cfg, keys, X, output, scheduler=scheduler, rpm_range=rpm_range,
-                                 rpm_points=rpm_points, refine=refine)
+    Y, status, regime = evaluate(cfg, keys, X, output, scheduler=scheduler, progress=progress, store=store,
+                                 resume=resume, rpm_range=rpm_range, rpm_points=rpm_points, refine=refine)
     Yp, ok, counts = usable(Y, status, nan_policy)
     idx, used = analyze(method, plist, X, Yp, ok, seed=int(seed), n=n, conf_level=conf_level,
                         num_resamples=num_resamples)

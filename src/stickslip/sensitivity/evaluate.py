@@ -1,25 +1,24 @@
-"""Model outputs of a sample: every row through the one sweep runner (``run_points``).
+"""Model outputs of a sample: every row through the sweep engine (``run_many`` → ``run_points``).
 
 Sweep variables come straight from the runner. ``critical_rpm`` — the top speed above which
 stick-slip ends — is found per row by a small bifurcation over the speed key (``top_drive.speed``
 for a drill string, ``motor.voltage`` for the rig): a grid of ``rpm_points`` values over
 ``rpm_range``, then ``refine`` bisection steps of the bracket [last stick-slip, next value].
-Every grid and bisection stage is one ``run_points`` call over all rows.
+Every grid and bisection stage is one ``run_many`` call over all rows.
 """
 
 from __future__ import annotations
 
-import inspect
 import math
 
 import numpy as np
 
 from ..errors import ConfigError
 from ..sweep.runner import OUTPUTS as RUNNER_OUTPUTS
-from ..sweep.runner import run_points
+from ..sweep.execute import run_many
 from ..units import DIMENSIONS, to_si
 
-__all__ = ["OUTPUTS", "critical_key", "evaluate", "output_units", "run"]
+__all__ = ["OUTPUTS", "Runner", "critical_key", "evaluate", "output_units"]
 
 #: outputs a sensitivity analysis can take (the sweep variables and the critical speed)
 OUTPUTS = ("severity", "bit_speed_max", "bit_speed_min", "bit_speed_mean", "stick_fraction", "period",
@@ -47,14 +46,24 @@ def output_units(cfg, output: str) -> str:
     return RUNNER_OUTPUTS[output]
 
 
-def run(cfg, points, *, scheduler=None) -> dict:
-    """``run_points`` over all points, with ``scheduler=`` passed when given (and supported)."""
-    kw = {"initial": cfg.get("simulation.initial")}
-    if scheduler is not None:
-        if "scheduler" not in inspect.signature(run_points).parameters:
-            raise ConfigError("--scheduler", "this build's sweep runner does not accept a scheduler")
-        kw["scheduler"] = scheduler
-    return run_points(cfg, points, **kw)
+class Runner:
+    """Runs stages of points through the sweep engine: blocks of the one runner on the local cores,
+    or on a dask cluster with ``scheduler``; a progress bar with ``progress`` (default: on a
+    terminal); with ``store`` (a folder), each stage checkpoints to ``store/stage_K`` so that an
+    interrupted analysis resumes (``resume=True``) without recomputing finished blocks."""
+
+    def __init__(self, cfg, *, scheduler=None, progress=None, store=None, resume=False):
+        self.cfg, self.scheduler, self.progress = cfg, scheduler, progress
+        self.store, self.resume, self.stage = store, resume, 0
+
+    def __call__(self, points) -> dict:
+        from pathlib import Path
+
+        store = None if self.store is None else Path(self.store) / f"stage_{self.stage}"
+        self.stage += 1
+        return run_many(self.cfg, points, initial=self.cfg.get("simulation.initial"), scheduler=self.scheduler,
+                        progress=self.progress, store=store, resume=self.resume,
+                        desc=f"sensitivity (stage {self.stage})")
 
 
 def _points(keys, X):
@@ -62,16 +71,19 @@ def _points(keys, X):
     return [{k: float(v) for k, v in zip(keys, row) if math.isfinite(v)} for row in np.asarray(X, float)]
 
 
-def evaluate(cfg, keys, X, output, *, scheduler=None, rpm_range=None, rpm_points=15, refine=4):
+def evaluate(cfg, keys, X, output, *, scheduler=None, progress=None, store=None, resume=False, rpm_range=None,
+             rpm_points=15, refine=4):
     """Output, status and regime of each row of X (rows × len(keys), SI values).
+
+    ``scheduler``, ``progress``, ``store`` and ``resume``: see :class:`Runner`.
 
     Returns ``(Y, status, regime)``: Y float (NaN where the runner gives NaN or the point failed),
     status str per row ("converged", "not converged", "failed: …"), regime str per row.
     """
+    runner = Runner(cfg, scheduler=scheduler, progress=progress, store=store, resume=resume)
     if output == "critical_rpm":
-        return _critical(cfg, keys, X, scheduler=scheduler, rpm_range=rpm_range, rpm_points=rpm_points,
-                         refine=refine)
-    r = run(cfg, _points(keys, X), scheduler=scheduler)
+        return _critical(cfg, keys, X, runner=runner, rpm_range=rpm_range, rpm_points=rpm_points, refine=refine)
+    r = runner(_points(keys, X))
     return np.asarray(r[output], float), np.asarray(r["status"], str), np.asarray(r["regime"], str)
 
 
@@ -105,7 +117,7 @@ def speed_grid(cfg, rpm_range, rpm_points, refine=0) -> np.ndarray:
     return np.linspace(lo, hi, int(rpm_points))
 
 
-def _critical(cfg, keys, X, *, scheduler, rpm_range, rpm_points, refine):
+def _critical(cfg, keys, X, *, runner, rpm_range, rpm_points, refine):
     key = critical_key(cfg)
     if key in keys:
         raise ConfigError(key, "is the speed swept to find critical_rpm; it cannot also be a varied parameter")
@@ -116,7 +128,7 @@ def _critical(cfg, keys, X, *, scheduler, rpm_range, rpm_points, refine):
     keys_k = list(keys) + [key]
     rows = np.repeat(X, K, axis=0)
     XK = np.column_stack([rows, np.tile(grid, m)])
-    r = run(cfg, _points(keys_k, XK), scheduler=scheduler)
+    r = runner(_points(keys_k, XK))
     st = np.asarray(r["status"], str).reshape(m, K)
     ss = (np.asarray(r["regime"], str) == "stick-slip").reshape(m, K) & (st == "converged")
     Y = np.full(m, np.nan)
@@ -146,7 +158,7 @@ def _critical(cfg, keys, X, *, scheduler, rpm_range, rpm_points, refine):
         if not idx.size:
             break
         mid = 0.5 * (lo[idx] + hi[idx])
-        rb = run(cfg, _points(keys_k, np.column_stack([X[idx], mid])), scheduler=scheduler)
+        rb = runner(_points(keys_k, np.column_stack([X[idx], mid])))
         for j, i in enumerate(idx):
             s = str(rb["status"][j])
             if s != "converged":

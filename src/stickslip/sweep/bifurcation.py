@@ -13,13 +13,12 @@ assembled into one labelled dataset.
 
 from __future__ import annotations
 
-import sys
-
 import numpy as np
 
 from ..config import load_config
 from ..errors import ConfigError
-from .runner import BLOCK_SIZE, OUTPUTS, plan_blocks, run_block
+from .execute import assemble, execute_blocks
+from .runner import BLOCK_SIZE, plan_blocks
 from .values import key_units, sweep_values
 
 __all__ = ["INITIALS", "VARIABLES", "bifurcation", "grid_sweep"]
@@ -102,15 +101,6 @@ def _chains(shape, along, branches, values):
     return np.concatenate(chains, axis=0)
 
 
-def _progress_bar(total, initial, progress, desc):
-    if progress is None:
-        progress = sys.stderr.isatty()
-    from tqdm.auto import tqdm
-
-    return tqdm(total=total, initial=initial, disable=not progress, file=sys.stderr, unit="pt",
-                desc=desc, dynamic_ncols=True, leave=False)
-
-
 FIRSTS = ("rest", "equilibrium")
 
 
@@ -146,7 +136,7 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
     import xarray as xr
 
     from .. import __version__
-    from .store import Checkpoint, default_store
+    from .store import default_store, discard
 
     _check_initial(initial)
     if first is not None and first not in FIRSTS:
@@ -204,41 +194,9 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
     }
     if store is None and output is not None:
         store = default_store(output)
-    ck = Checkpoint.open(store, spec, resume=resume) if store is not None else None
-    done = ck.finished() if ck is not None else {}
-    done = {b: r for b, r in done.items() if b < len(blocks) and len(r["status"]) == len(blocks[b]["points"])}
-    todo = [b["id"] for b in blocks if b["id"] not in done]
-
-    bar = _progress_bar(ntot, sum(len(blocks[b]["points"]) for b in done), progress,
-                        f"{kind} {' x '.join(keys)}")
-
-    def on_result(bid, result):
-        if ck is not None:
-            ck.save(bid, result)
-        done[bid] = result
-        bar.update(len(blocks[bid]["points"]))
-
-    try:
-        if todo and scheduler is not None:
-            from .distributed import run_blocks_dask
-
-            run_blocks_dask(scheduler, cfg, blocks, todo, changes_of, done, on_result, initial="rest")
-        else:
-            for bid in todo:
-                block = blocks[bid]
-                prev = None if block["after"] is None else blocks[block["after"]]
-                res = run_block(cfg, changes_of(block), block, prev, done.get(prev["id"]) if prev else None)
-                on_result(bid, res)
-    finally:
-        bar.close()
-
-    # ---- assemble
-    flat = {k: (np.full(ntot, "", dtype=object) if k in ("regime", "status") else np.full(ntot, np.nan))
-            for k in OUTPUTS}
-    for bid, res in done.items():
-        idx = blocks[bid]["points"]
-        for k in OUTPUTS:
-            flat[k][idx] = res[k]
+    done = execute_blocks(cfg, blocks, changes_of, spec=spec, store=store, resume=resume, scheduler=scheduler,
+                          progress=progress, desc=f"{kind} {' x '.join(keys)}")
+    flat = assemble(blocks, done, ntot)
     dims = list(keys)
     bshape = (len(branches),) + shape
     data = {}
@@ -281,8 +239,8 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
         from ..io import save_dataset
 
         save_dataset(ds, output)
-        if ck is not None:
-            ck.remove()
+        if store is not None:
+            discard(store)
     return ds
 
 

@@ -111,7 +111,12 @@ class Checkpoint:
 
     def remove(self):
         """Delete the checkpoint (after the assembled result is safely written)."""
-        shutil.rmtree(self.path, ignore_errors=True)
+        discard(self.path)
+
+
+def discard(path):
+    """Delete a checkpoint directory (after the assembled result is safely written)."""
+    shutil.rmtree(path, ignore_errors=True)
 
 
 def _difference(old: dict, new: dict) -> str:
