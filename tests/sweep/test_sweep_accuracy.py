@@ -133,3 +133,11 @@ def test_failed_point_is_reported_not_nan():
     ds = bifurcation(FULL, "bit.wob", ["-10 kN", "100 kN"], initial="up")
     assert ds.status.values[0].startswith("failed: bit.wob") and ds.regime.values[0] == "unknown"
     assert ds.status.values[1] == "converged" and ds.regime.values[1] == "stick-slip"
+
+
+def test_each_point_keeps_its_own_max_time():
+    """The simulated-time limit is per point: a batch mixing short and long limits honours both."""
+    pts = [{"simulation.max_time": 5.0}, {"simulation.max_time": 300.0}, {"simulation.max_time": 5.0}]
+    r = run_points(FULL, pts)
+    assert list(r["status"]) == ["not converged", "converged", "not converged"]
+    assert r["regime"][1] == "stick-slip"

@@ -27,7 +27,7 @@ from numba import njit, prange
 
 from .friction import static_torque
 from .layout import (
-    AUTO, G_MAXSTEPS, I_W, G_RTOL, G_SE, G_SETTLE, G_SSTOL, G_STOP, G_SW, G_SX, G_TAU, I_TOP, NR, NS,
+    AUTO, G_MAXSTEPS, G_TEND, I_W, G_RTOL, G_SE, G_SETTLE, G_SSTOL, G_STOP, G_SW, G_SX, G_TAU, I_TOP, NR, NS,
     R_MAX, R_MEAN, R_MIN, R_MODE, R_NSTEPS, R_PERIOD, R_REGIME, R_STATUS, R_STICK, R_T, R_TSTEADY,
     R_Y, RG_OSCILLATING, RG_STEADY, RG_STICK_SLIP, RG_STUCK, RG_UNKNOWN, S_E, S_PHI, S_W1, S_W2, S_X,
     ST_CONVERGED, ST_FAIL_NONFINITE, ST_FAIL_STEP, ST_FAIL_STEPS, ST_NOT_CONVERGED, STUCK, TOP_MOTOR,
@@ -621,12 +621,13 @@ def _summary_unconverged(P, tw, tT, sc, tau, sec, nsec, mode, y, t, res):
 
 
 @njit(parallel=True, cache=True)
-def run_batch(Pm, tw, tT, Y0, M0, t_end, Gm, R):
-    """Independent runs in parallel: point i from Y0[i] in mode M0[i]; summaries in R[i]."""
+def run_batch(Pm, tw, tT, Y0, M0, Gm, R):
+    """Independent runs in parallel: point i from Y0[i] in mode M0[i] up to Gm[i, G_TEND] (or its
+    steady state); summaries in R[i]."""
     e1 = np.empty(0)
     e2 = np.empty((0, NS))
     for i in prange(Pm.shape[0]):
-        integrate(Pm[i], tw, tT, Y0[i], M0[i], t_end, Gm[i], e1, e2, e1, e1, e1, R[i])
+        integrate(Pm[i], tw, tT, Y0[i], M0[i], Gm[i, G_TEND], Gm[i], e1, e2, e1, e1, e1, R[i])
 
 
 @njit(cache=True)
@@ -646,7 +647,7 @@ def continuation_start(P, state, mode, y0):
 
 
 @njit(parallel=True, cache=True)
-def run_chains(Pm, tw, tT, Y0, M0, t_end, Gm, R):
+def run_chains(Pm, tw, tT, Y0, M0, Gm, R):
     """Continuation: chains c in parallel; along a chain, point j starts from point j−1's final state.
 
     Pm (nc, nj, NP), Y0 (nc, nj, NS), M0 (nc, nj), Gm (nc, nj, NG), R (nc, nj, NR). The first point of
@@ -661,4 +662,4 @@ def run_chains(Pm, tw, tT, Y0, M0, t_end, Gm, R):
             y0[:] = Y0[c, j]
             if j > 0 and R[c, j - 1, R_STATUS] <= ST_NOT_CONVERGED:
                 m0 = continuation_start(Pm[c, j], R[c, j - 1, R_Y:R_Y + NS], int(R[c, j - 1, R_MODE]), y0)
-            integrate(Pm[c, j], tw, tT, y0, m0, t_end, Gm[c, j], e1, e2, e1, e1, e1, R[c, j])
+            integrate(Pm[c, j], tw, tT, y0, m0, Gm[c, j, G_TEND], Gm[c, j], e1, e2, e1, e1, e1, R[c, j])

@@ -104,4 +104,5 @@ G_MAXSTEPS = 5
 G_SX = 6  # scale of angles (rad)
 G_SW = 7  # scale of speeds (rad/s)
 G_SE = 8  # scale of the fifth state
-NG = 9
+G_TEND = 9  # batch entry points: the point's final time (s)
+NG = 10

@@ -44,7 +44,6 @@ def prepare(config, points, *, initial="rest"):
     M0 = np.full(n, L.AUTO, dtype=np.int64)
     errors = [None] * n
     tw = tT = None
-    t_max = None
     for i, changes in enumerate(points):
         try:
             cfg = base.replace(changes) if changes else base
@@ -56,11 +55,14 @@ def prepare(config, points, *, initial="rest"):
             continue
         if tw is None:
             tw, tT = tw_i, tT_i
-        t_max = cfg.get("simulation.max_time") or duration
+        elif not (np.array_equal(tw, tw_i) and np.array_equal(tT, tT_i)):
+            errors[i] = "failed: friction.speeds/torques: a batch shares one friction table"
+            continue
+        G[L.G_TEND] = cfg.get("simulation.max_time") or duration
         Pm[i], Gm[i], Y0[i], M0[i] = P, G, y0, m0
     if tw is None:
         tw, tT = np.zeros(2), np.zeros(2)
-    return Pm, Gm, Y0, M0, tw, tT, (t_max or base.get("simulation.duration")), errors
+    return Pm, Gm, Y0, M0, tw, tT, errors
 
 
 def continuation_start(P, state, mode):
@@ -97,7 +99,7 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         Arrays of length ``len(points)`` keyed as :data:`OUTPUTS`, plus ``final_state`` (n, 5) and
         ``final_mode`` (n,), the state and mode each run ended in (to continue from).
     """
-    Pm, Gm, Y0, M0, tw, tT, t_max, errors = prepare(config, points, initial=initial)
+    Pm, Gm, Y0, M0, tw, tT, errors = prepare(config, points, initial=initial)
     n = len(points)
     if start is not None:
         if len(start) != n:
@@ -112,7 +114,7 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         if idx.size:
             Rb = np.empty((idx.size, L.NR))
             with _KERNEL_LOCK:
-                run_batch(Pm[idx], tw, tT, Y0[idx], M0[idx], float(t_max), Gm[idx], Rb)
+                run_batch(Pm[idx], tw, tT, Y0[idx], M0[idx], Gm[idx], Rb)
             R[idx] = Rb
     else:
         lens = {len(c) for c in chains}
@@ -131,7 +133,7 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
             Gm[bad, L.G_MAXSTEPS] = 0.0
         if nc and nj and ok.any():
             with _KERNEL_LOCK:
-                run_chains(Pm[ci], tw, tT, Y0[ci], M0[ci], float(t_max), Gm[ci], Rc)
+                run_chains(Pm[ci], tw, tT, Y0[ci], M0[ci], Gm[ci], Rc)
             R[ci.ravel()] = Rc.reshape(nc * nj, L.NR)
     return summarize(R, errors)
 
