@@ -12,7 +12,6 @@ The paper's formulas (eq. 2–5), with its slips corrected (docs/physics.md):
 
 from __future__ import annotations
 
-import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -273,7 +272,3 @@ class TestRig:
             _positive(field, getattr(self, name), allow_zero=True)
         _check_friction(self.friction)
 
-
-def replace(params, **changes):
-    """``dataclasses.replace`` for parameter records (re-validated)."""
-    return dataclasses.replace(params, **changes)

@@ -14,17 +14,13 @@ from ._kernel.friction import dynamic_torque, dynamic_torque_array
 from .errors import ConfigError
 from .params import Coulomb, DrillString, Pavone, Table
 
-__all__ = ["pack", "settings", "initial_state", "equilibrium", "REGIMES", "STATUSES", "static_torque"]
+__all__ = ["pack", "settings", "initial_state", "equilibrium", "sliding_torque", "REGIMES", "STATUSES"]
 
 REGIMES = ("steady", "stick-slip", "stuck", "oscillating", "unknown")
 STATUSES = ("converged", "not converged", "failed: step size underflow", "failed: too many steps",
             "failed: non-finite state")
 _TOP = {"torque": L.TOP_TORQUE, "speed": L.TOP_SPEED, "pi": L.TOP_PI}
 _EMPTY_TABLE = (np.zeros(2), np.zeros(2))
-
-
-def static_torque(friction) -> float:
-    return friction.static_torque
 
 
 def pack(params):
