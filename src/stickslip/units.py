@@ -11,7 +11,11 @@ import math
 
 from .errors import ConfigError
 
-__all__ = ["to_si", "registry", "DIMENSIONS"]
+__all__ = ["to_si", "registry", "DIMENSIONS", "RPM_PER_RAD_S", "RAD_S_PER_RPM"]
+
+#: unit conversions of the display edge (plots, printed summaries): rpm per rad/s and back
+RPM_PER_RAD_S = 30.0 / math.pi
+RAD_S_PER_RPM = math.pi / 30.0
 
 #: expected dimension name -> pint unit whose SI magnitude we return
 DIMENSIONS = {

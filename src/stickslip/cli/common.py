@@ -36,9 +36,8 @@ def parse_window(text):
 
 def print_metrics(m: dict, file=None):
     """Print a metrics dict in engineer's units (rpm, s, %)."""
-    import math
 
-    rpm = 30.0 / math.pi
+    from ..units import RPM_PER_RAD_S as rpm
     lines = [
         f"regime          {m['regime']}",
         f"period          {m['period']:.4g} s" if m['period'] == m['period'] else "period          -",

@@ -15,9 +15,8 @@ import math
 import sys
 
 from ..errors import ConfigError
+from ..units import RPM_PER_RAD_S as RPM
 from .common import parse_sets, parse_window, print_metrics
-
-RPM = 30.0 / math.pi
 
 _EPILOG = """examples:
   stickslip experiment analyze 175_completo.mat --channels examples/rig_channels.toml --window 37:41 --plot rig.png

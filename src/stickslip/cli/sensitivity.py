@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import math
 
 from .common import parse_sets
 
@@ -81,7 +80,9 @@ def run(args) -> int:
 
 
 def _unit(units):
-    return (30.0 / math.pi, "rpm") if units == "rad/s" else (1.0, units if units not in ("", "1") else "-")
+    from ..units import RPM_PER_RAD_S
+
+    return (RPM_PER_RAD_S, "rpm") if units == "rad/s" else (1.0, units if units not in ("", "1") else "-")
 
 
 def _groups(a) -> str:

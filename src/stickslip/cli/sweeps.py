@@ -132,7 +132,7 @@ def _report(ds, file=None):
 
     file = file or sys.stdout
     dims = [d for d in ds["regime"].dims if d != "branch"]
-    rpm = 30.0 / math.pi
+    from ..units import RPM_PER_RAD_S as rpm
     units = {d: display_units(ds[d].attrs.get("dimension", ""), ds[d].values) for d in dims}
     branches = [str(b) for b in ds["branch"].values] if "branch" in ds.dims else [ds.attrs.get("initial", "rest")]
     n = int(ds.attrs.get("n_points", ds["regime"].size))

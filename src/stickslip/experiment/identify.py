@@ -190,7 +190,7 @@ class Identification:
                 lines.append(f"{key:<{width}}  {value:.5g} ± {sig:.2g} {unit}{rel}  [{self.method[key]}]")
         chi = f", chi2/dof {self.chi2_reduced:.3g}" if math.isfinite(self.chi2_reduced) else ""
         lines.append(f"residual norm   {self.residual_norm:.4g} (in units of the feature sigmas{chi})")
-        rpm = 30.0 / math.pi
+        from ..units import RPM_PER_RAD_S as rpm
         lines.append(f"{'feature':<16}{'measured':>12}{'fitted model':>14}{'error':>10}")
         for f in FEATURES:
             m, s = self.measured.get(f), self.simulated.get(f)

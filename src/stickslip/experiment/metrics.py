@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import ConfigError, DataError
 from ..metrics import METRIC_KEYS, _runs, sampled_metrics
+from ..units import RAD_S_PER_RPM as RPM  # rad/s per rpm
 
 __all__ = [
     "MIN_SLIP",
@@ -50,7 +51,6 @@ __all__ = [
     "stuck_stretches",
 ]
 
-RPM = math.pi / 30.0  # rad/s per rpm
 #: floor of the default stick tolerance, rad/s (4 rpm; see the module docstring)
 STICK_TOLERANCE_FLOOR = 4.0 * RPM
 #: noise multiple in the default stick tolerance

@@ -9,7 +9,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-RPM = 30.0 / math.pi
+from ..units import RPM_PER_RAD_S as RPM
 
 __all__ = ["plot_analysis", "plot_bifurcation_comparison", "plot_identification", "save_figure"]
 

@@ -8,7 +8,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-RPM = 30.0 / math.pi
+from ..units import RPM_PER_RAD_S as RPM
 
 __all__ = ["plot_timeseries", "plot_phase", "plot_friction", "plot_run", "torque_unit"]
 

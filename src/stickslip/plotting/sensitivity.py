@@ -13,6 +13,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ..units import RPM_PER_RAD_S as RPM
+
 __all__ = [
     "output_label",
     "param_label",
@@ -23,7 +25,6 @@ __all__ = [
     "plot_tornado",
 ]
 
-RPM = 30.0 / math.pi
 _PRETTY = {"N*m": "N·m", "N*m/rad": "N·m/rad", "N*m*s/rad": "N·m·s/rad", "kg*m**2": "kg·m²", "s/rad": "s/rad",
            "N*s/rad": "N·s/rad", "V*s/rad": "V·s/rad", "N*m/A": "N·m/A", "kg/m**3": "kg/m³", "": "–", "1": "–"}
 
