@@ -11,22 +11,24 @@ import copy
 import functools
 import math
 import tomllib
+
+import numpy as np
 from dataclasses import dataclass, field
 from pathlib import Path
 
+from . import models as _models
 from .errors import ConfigError, suggest
-from .params import Coulomb, DrillString, Pavone, Table, TestRig, Tube, shear_modulus
+from .params import Coulomb, Pavone, Table, Tube, _positive
 from .units import to_si
 
-__all__ = ["Config", "load_config", "SCHEMA", "MODELS"]
+__all__ = ["Config", "load_config", "SCHEMA", "MODELS", "COMMON", "TUBE"]
 
-MODELS = ("drill_string", "test_rig")
 CHOICES = {
-    "top_drive.mode": ("torque", "speed", "pi"),
     "friction.law": ("pavone", "coulomb", "table"),
     "simulation.initial": ("rest", "equilibrium"),
 }
 
+#: config keys shared by every model: name -> dimension
 TUBE = {"length": "length", "outer_diameter": "length", "inner_diameter": "length", "density": "density"}
 COMMON = {
     "bit": {"radius": "length", "wob": "force"},
@@ -40,29 +42,7 @@ COMMON = {
         "steady_tolerance": "dimensionless", "max_time": "time",
     },
 }
-#: allowed sections and keys of each model, with the dimension of each value
-SCHEMA = {
-    "drill_string": {
-        "drill_pipe": {**TUBE, "youngs_modulus": "pressure", "poisson_ratio": "dimensionless"},
-        "bha": dict(TUBE),
-        "lumped": {"stiffness": "stiffness", "bit_inertia": "inertia"},
-        "damping": {"bit": "rotational_damping", "mud_damping_factor": "damping_per_length",
-                    "string": "rotational_damping", "structural_damping_ratio": "dimensionless",
-                    "top": "rotational_damping"},
-        "top_drive": {"inertia": "inertia", "mode": "choice", "torque": "torque", "speed": "angular_speed",
-                      "kp": "gain_torque_per_speed", "ki": "gain_torque_per_angle"},
-        **COMMON,
-    },
-    "test_rig": {
-        "rotor": {"inertia": "inertia", "damping": "rotational_damping"},
-        "string": {"stiffness": "stiffness", "damping": "rotational_damping"},
-        "motor": {"inertia": "inertia", "damping": "rotational_damping", "resistance": "resistance",
-                  "inductance": "inductance", "voltage_constant": "voltage_constant",
-                  "torque_constant": "torque_constant", "friction_torque": "torque", "voltage": "voltage"},
-        **COMMON,
-    },
-}
-#: documented defaults (SI) of optional settings
+#: documented defaults (SI) of optional settings shared by every model
 DEFAULTS = {
     "simulation.duration": 300.0,
     "simulation.output_step": 0.01,
@@ -70,14 +50,48 @@ DEFAULTS = {
     "simulation.initial": "rest",
     "simulation.steady_tolerance": 1e-6,
     "friction.stick_tolerance": 1e-3,
-    "top_drive.mode": "speed",
 }
+
+
+class _Schemas(dict):
+    """``SCHEMA[model]``: the allowed sections and keys of each registered model."""
+
+    def __missing__(self, model):
+        return _models.get(model).schema
+
+    def __contains__(self, model):
+        return model in _models.names()
+
+    def __iter__(self):
+        return iter(_models.names())
+
+
+SCHEMA = _Schemas()
+
+
+def MODELS():  # noqa: N802 - kept callable: registered models may be added at run time
+    return _models.names()
+
+
+def _model(name):
+    return _models.get(name)
+
+
+def _choices(model, key):
+    return _model(model).choices.get(key) or CHOICES[key]
+
+
+def _default(model, key):
+    d = _model(model).defaults
+    return d[key] if key in d else DEFAULTS.get(key)
+
+
 EXAMPLES = Path(__file__).resolve().parent / "examples"
 
 
-def _parse(key: str, dim: str, value):
+def _parse(key: str, dim: str, value, model=None):
     if dim == "choice":
-        opts = CHOICES[key]
+        opts = _choices(model, key) if model else CHOICES[key]
         if value not in opts:
             raise ConfigError(key, f"must be one of {', '.join(map(repr, opts))}, got {value!r}{suggest(str(value), opts)}")
         return value
@@ -108,7 +122,7 @@ def _check_key(model: str, key: str):
     schema = SCHEMA[model]
     sec, _, name = key.partition(".")
     if sec not in schema:
-        other = [m for m in MODELS if m != model and sec in SCHEMA[m]]
+        other = [m for m in MODELS() if m != model and sec in SCHEMA[m]]
         if other:
             raise ConfigError(sec, f"section [{sec}] is not used by model '{model}' (it belongs to '{other[0]}')")
         raise ConfigError(sec, f"unknown section [{sec}]{suggest(sec, schema)}")
@@ -137,12 +151,13 @@ class Config:
         if not isinstance(data, dict):
             raise ConfigError("config", f"expected a mapping of sections, got {type(data).__name__}")
         model = data.get("model")
+        names = MODELS()
         if model is None:
-            raise ConfigError("model", f"missing required value (one of {', '.join(MODELS)})")
-        if model not in MODELS:
-            raise ConfigError("model", f"must be one of {', '.join(MODELS)}, got {model!r}{suggest(str(model), MODELS)}")
+            raise ConfigError("model", f"missing required value (one of {', '.join(names)})")
+        if model not in names:
+            raise ConfigError("model", f"must be one of {', '.join(names)}, got {model!r}{suggest(str(model), names)}")
         values = _flatten(data)
-        si = {k: _parse(k, _check_key(model, k), v) for k, v in values.items()}
+        si = {k: _parse(k, _check_key(model, k), v, model) for k, v in values.items()}
         cfg = cls(model, values, si)
         cfg.params  # validate now: errors surface at load time
         return cfg
@@ -152,9 +167,8 @@ class Config:
         """Value of ``"section.key"`` in SI (a float, a string choice, or a tuple)."""
         if key in self._si:
             return self._si[key]
-        if key in DEFAULTS:
-            return DEFAULTS[key]
-        return default
+        d = _default(self.model, key)
+        return default if d is None else d
 
     def require(self, key: str, why: str = ""):
         v = self.get(key)
@@ -172,8 +186,22 @@ class Config:
         for key, v in changes.items():
             dim = _check_key(self.model, key)
             values[key] = v
-            si[key] = _parse(key, dim, v)
+            si[key] = _parse(key, dim, v, self.model)
         cfg = Config(self.model, values, si)
+        cfg.params
+        return cfg
+
+    def with_arrays(self, arrays: dict) -> "Config":
+        """A config whose numeric keys ``arrays`` hold SI arrays over points (a batch of points,
+        evaluated at once by the sweep engine). Its :attr:`params` is a record of arrays; it is not
+        written to TOML (``values`` keep the base's)."""
+        si = dict(self._si)
+        for key, v in arrays.items():
+            dim = _check_key(self.model, key)
+            if dim == "choice" or dim.startswith("list:"):
+                raise ConfigError(key, "is not a number: it cannot be swept")
+            si[key] = np.asarray(v, dtype=float)
+        cfg = Config(self.model, dict(self.values), si)
         cfg.params
         return cfg
 
@@ -192,8 +220,13 @@ class Config:
 
     @functools.cached_property
     def params(self):
-        """The derived parameter record (validated)."""
-        return _build_drill_string(self) if self.model == "drill_string" else _build_test_rig(self)
+        """The derived parameter record (validated), built by the model's declaration."""
+        return _model(self.model).build(self)
+
+    @property
+    def spec(self):
+        """The model's declaration (:class:`stickslip.models.base.Model`)."""
+        return _model(self.model)
 
     @functools.cached_property
     def friction(self):
@@ -250,89 +283,20 @@ def _build_friction(cfg: Config):
         return Coulomb(cfg.require("friction.static_torque"), cfg.require("friction.dynamic_torque"))
     speeds = cfg.require("friction.speeds")
     torques = cfg.require("friction.torques")
-    return Table(speeds, torques, cfg.get("friction.static_torque") or (torques[0] if torques else 0.0))
-
-
-def _build_drill_string(cfg: Config) -> DrillString:
-    pipe_geo = ("drill_pipe.outer_diameter", "drill_pipe.inner_diameter", "drill_pipe.youngs_modulus",
-                "drill_pipe.poisson_ratio")
-    bha_geo = tuple(f"bha.{k}" for k in TUBE)
-    nu = cfg.get("drill_pipe.poisson_ratio")
-    if nu is not None and not -1.0 < nu < 0.5:
-        raise ConfigError("drill_pipe.poisson_ratio", f"must lie in (-1, 0.5), got {nu:g}")
-    G = None
-    if cfg.has("drill_pipe.youngs_modulus") or nu is not None:
-        E = cfg.require("drill_pipe.youngs_modulus")
-        if E <= 0:
-            raise ConfigError("drill_pipe.youngs_modulus", f"must be positive, got {E:g}")
-        G = shear_modulus(E, cfg.require("drill_pipe.poisson_ratio"))
-    pipe = _tube_partial(cfg, "drill_pipe")
-    if _either(cfg, "lumped.stiffness", pipe_geo, "stiffness"):
-        k = cfg.get("lumped.stiffness")
-    else:
-        if pipe is None or G is None:
-            missing = next(k for k in ("drill_pipe.length", *pipe_geo) if not cfg.has(k))
-            raise ConfigError(missing, "missing required value (or give lumped.stiffness)")
-        k = pipe.torsional_stiffness(G)
-    bha = _tube(cfg, "bha") if any(cfg.has(k) for k in bha_geo) else None
-    if _either(cfg, "lumped.bit_inertia", bha_geo, "bit inertia"):
-        J1 = cfg.get("lumped.bit_inertia")
-    else:
-        if bha is None:
-            raise ConfigError("bha.length", "missing required value (or give lumped.bit_inertia)")
-        J1 = bha.rotary_inertia
-    ratio = k / bha.torsional_stiffness(G) if (bha is not None and G is not None and pipe is not None
-                                                and not cfg.has("lumped.stiffness")) else math.nan
-    # damping: each either lumped or from its factor
-    if _either(cfg, "damping.bit", ("damping.mud_damping_factor",), "bit damping"):
-        C1 = cfg.get("damping.bit")
-    elif cfg.has("damping.mud_damping_factor"):
-        L = cfg.require("drill_pipe.length", "C1 = Dr·L_DP needs the drill-pipe length")
-        if L <= 0:
-            raise ConfigError("drill_pipe.length", f"must be positive, got {L:g}")
-        C1 = cfg.get("damping.mud_damping_factor") * L
-    else:
-        C1 = 0.0
-    if _either(cfg, "damping.string", ("damping.structural_damping_ratio",), "structural damping"):
-        Cs = cfg.get("damping.string")
-    else:
-        Cs = 2.0 * cfg.get("damping.structural_damping_ratio", 0.0) * math.sqrt(max(k * J1, 0.0))
-    mode = cfg.get("top_drive.mode")
-    kw = dict(top_mode=mode, bit_damping=C1, string_damping=Cs, top_damping=cfg.get("damping.top", 0.0))
-    if mode == "torque":
-        kw["surface_torque"] = cfg.require("top_drive.torque", "top_drive.mode = 'torque'")
-    else:
-        kw["surface_speed"] = cfg.require("top_drive.speed", f"top_drive.mode = '{mode}'")
-    if mode == "pi":
-        kw["kp"] = cfg.require("top_drive.kp", "top_drive.mode = 'pi'")
-        kw["ki"] = cfg.require("top_drive.ki", "top_drive.mode = 'pi'")
-    J2 = cfg.get("top_drive.inertia")
-    if J2 is None:
-        J2 = math.nan if mode == "speed" else cfg.require("top_drive.inertia", f"top_drive.mode = '{mode}'")
-    return DrillString(bit_inertia=J1, top_inertia=J2, stiffness=k, friction=cfg.friction,
-                       stiffness_ratio=ratio, **kw)
+    static = cfg.get("friction.static_torque")
+    if static is None or (np.ndim(static) == 0 and static == 0):
+        static = torques[0] if torques else 0.0
+    return Table(speeds, torques, static)
 
 
 def _tube_partial(cfg: Config, sec: str):
     """The drill pipe as a Tube when its geometry is given; None when only a length (or nothing) is."""
     if not any(cfg.has(f"{sec}.{k}") for k in ("outer_diameter", "inner_diameter")):
         length = cfg.get(f"{sec}.length")
-        if length is not None and length <= 0:
-            raise ConfigError(f"{sec}.length", f"must be positive, got {length:g}")
+        if length is not None:
+            _positive(f"{sec}.length", length)
         return None
     for k in ("length", "outer_diameter", "inner_diameter"):
         cfg.require(f"{sec}.{k}")
     return Tube(cfg.get(f"{sec}.length"), cfg.get(f"{sec}.outer_diameter"), cfg.get(f"{sec}.inner_diameter"),
                 cfg.get(f"{sec}.density", math.nan), section=sec)
-
-
-def _build_test_rig(cfg: Config) -> TestRig:
-    r = cfg.require
-    return TestRig(
-        bit_inertia=r("rotor.inertia"), top_inertia=r("motor.inertia"), stiffness=r("string.stiffness"),
-        friction=cfg.friction, resistance=r("motor.resistance"), inductance=r("motor.inductance"),
-        voltage_constant=r("motor.voltage_constant"), torque_constant=r("motor.torque_constant"),
-        voltage=r("motor.voltage"), friction_torque=cfg.get("motor.friction_torque", 0.0),
-        string_damping=cfg.get("string.damping", 0.0), bit_damping=cfg.get("rotor.damping", 0.0),
-        top_damping=cfg.get("motor.damping", 0.0),
-    )

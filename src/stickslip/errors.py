@@ -14,9 +14,11 @@ __all__ = ["StickSlipError", "ConfigError", "DataError", "suggest"]
 class StickSlipError(ValueError):
     """Base class of the errors a user can fix (bad input, not a bug)."""
 
-    def __init__(self, field: str, problem: str):
+    def __init__(self, field: str, problem: str, *, where=None):
         self.field = field
         self.problem = problem
+        #: for a batch of points evaluated at once: the boolean mask of the points at fault
+        self.where = where
         super().__init__(f"{field}: {problem}" if field else problem)
 
 

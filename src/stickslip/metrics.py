@@ -28,14 +28,16 @@ METRIC_KEYS = ("regime", "period", "bit_speed_max", "bit_speed_min", "bit_speed_
                "severity")
 
 
-def severity(regime, w_max, w_min, w_mean) -> float:
+def severity(regime, w_max, w_min, w_mean):
     """Stick-slip severity ``(Ω_max − Ω_min) / (2 Ω_mean)``; NaN when the bit does not turn or the
-    regime is unknown."""
-    if regime in ("stuck", "unknown") or not (w_mean > 0):
-        return math.nan
-    if regime == "steady":
-        return 0.0
-    return (w_max - w_min) / (2.0 * w_mean)
+    regime is unknown. Scalars, or arrays over points (one definition for both)."""
+    r = np.asarray(regime, dtype=str)
+    w_max, w_min, w_mean = (np.asarray(v, dtype=float) for v in (w_max, w_min, w_mean))
+    with np.errstate(invalid="ignore", divide="ignore"):
+        val = (w_max - w_min) / (2.0 * w_mean)
+        out = np.where(r == "steady", 0.0, val)
+        out = np.where((r == "stuck") | (r == "unknown") | ~(w_mean > 0), np.nan, out)
+    return float(out) if out.ndim == 0 else out
 
 
 def metrics(ds, window=None) -> dict:

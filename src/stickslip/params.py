@@ -15,9 +15,12 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+import numpy as np
+
 from .errors import ConfigError
 
 __all__ = [
+    "check", "first_bad",
     "polar_moment", "shear_modulus", "Tube", "Coulomb", "Pavone", "Table", "DrillString", "TestRig",
 ]
 
@@ -34,10 +37,29 @@ def shear_modulus(youngs_modulus: float, poisson_ratio: float) -> float:
     return youngs_modulus / (2.0 * (1.0 + poisson_ratio))
 
 
+def first_bad(value, ok) -> float:
+    """The first value (a scalar, or an array over points) where ``ok`` fails, as a float."""
+    v = np.broadcast_to(np.asarray(value, dtype=float), np.shape(ok))
+    return float(v[~np.asarray(ok)].flat[0]) if np.ndim(ok) else float(v)
+
+
+def check(field, ok, problem):
+    """Raise ``ConfigError(field, problem)`` unless ``ok`` holds (at every point of an array).
+
+    ``problem`` is a string or a callable giving it (called only on failure). The error's ``where``
+    is the mask of the failing points, so that a batch can fail them alone.
+    """
+    ok = np.asarray(ok, dtype=bool)
+    if ok.all():
+        return
+    raise ConfigError(field, problem() if callable(problem) else problem, where=~ok if ok.ndim else None)
+
+
 def _positive(field, value, allow_zero=False):
-    ok = value >= 0.0 if allow_zero else value > 0.0
-    if not (math.isfinite(value) and ok):
-        raise ConfigError(field, f"must be {'non-negative' if allow_zero else 'positive'}, got {value:g}")
+    v = np.asarray(value, dtype=float)
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(v) & ((v >= 0.0) if allow_zero else (v > 0.0))
+    check(field, ok, lambda: f"must be {'non-negative' if allow_zero else 'positive'}, got {first_bad(v, ok):g}")
 
 
 @dataclass(frozen=True)
@@ -53,14 +75,13 @@ class Tube:
     def __post_init__(self):
         for name in ("length", "outer_diameter"):
             _positive(f"{self.section}.{name}", getattr(self, name))
-        if not math.isnan(self.density):
+        if not np.all(np.isnan(self.density)):
             _positive(f"{self.section}.density", self.density)
         _positive(f"{self.section}.inner_diameter", self.inner_diameter, allow_zero=True)
-        if self.inner_diameter >= self.outer_diameter:
-            raise ConfigError(
-                f"{self.section}.inner_diameter",
-                f"must be smaller than outer_diameter ({self.inner_diameter:g} m >= {self.outer_diameter:g} m)",
-            )
+        ok = np.asarray(self.inner_diameter) < np.asarray(self.outer_diameter)
+        check(f"{self.section}.inner_diameter", ok,
+              lambda: f"must be smaller than outer_diameter ({first_bad(self.inner_diameter, ok):g} m >= "
+                      f"{first_bad(self.outer_diameter, ok):g} m)")
 
     @property
     def polar_moment(self) -> float:
@@ -87,11 +108,10 @@ class Coulomb:
     def __post_init__(self):
         _positive("friction.static_torque", self.static_torque)
         _positive("friction.dynamic_torque", self.dynamic_torque, allow_zero=True)
-        if self.static_torque < self.dynamic_torque:
-            raise ConfigError(
-                "friction.static_torque",
-                f"must not be below dynamic_torque ({self.static_torque:g} < {self.dynamic_torque:g} N·m)",
-            )
+        ok = np.asarray(self.static_torque) >= np.asarray(self.dynamic_torque)
+        check("friction.static_torque", ok,
+              lambda: f"must not be below dynamic_torque ({first_bad(self.static_torque, ok):g} < "
+                      f"{first_bad(self.dynamic_torque, ok):g} N·m)")
 
     def torque(self, speed):
         """Sliding torque magnitude (N·m) at |bit speed| (rad/s), evaluated by the compiled law."""
@@ -117,11 +137,10 @@ class Pavone:
         _positive("friction.static_coefficient", self.static_coefficient)
         _positive("friction.dynamic_coefficient", self.dynamic_coefficient, allow_zero=True)
         _positive("friction.decay", self.decay, allow_zero=True)
-        if self.static_coefficient < self.dynamic_coefficient:
-            raise ConfigError(
-                "friction.static_coefficient",
-                f"must not be below dynamic_coefficient ({self.static_coefficient:g} < {self.dynamic_coefficient:g})",
-            )
+        ok = np.asarray(self.static_coefficient) >= np.asarray(self.dynamic_coefficient)
+        check("friction.static_coefficient", ok,
+              lambda: f"must not be below dynamic_coefficient ({first_bad(self.static_coefficient, ok):g} < "
+                      f"{first_bad(self.dynamic_coefficient, ok):g})")
 
     @property
     def static_torque(self) -> float:
@@ -141,8 +160,6 @@ class Table:
     static_torque: float
 
     def __post_init__(self):
-        import numpy as np
-
         w, T = np.asarray(self.speeds, float), np.asarray(self.torques, float)
         if w.ndim != 1 or w.size < 2 or w.size != T.size:
             raise ConfigError("friction.speeds", "needs at least two entries, as many as friction.torques")
@@ -150,10 +167,8 @@ class Table:
             raise ConfigError("friction.speeds", "must start at 0 and increase strictly")
         if np.any(T < 0) or not np.all(np.isfinite(T)):
             raise ConfigError("friction.torques", "must be finite and non-negative")
-        if self.static_torque < T[0]:
-            raise ConfigError(
-                "friction.static_torque", f"must not be below the table's torque at zero speed ({T[0]:g} N·m)"
-            )
+        check("friction.static_torque", np.asarray(self.static_torque) >= T[0],
+              f"must not be below the table's torque at zero speed ({T[0]:g} N·m)")
 
     def torque(self, speed):
         """Sliding torque magnitude (N·m) at |bit speed| (rad/s), evaluated by the compiled law."""
@@ -164,6 +179,13 @@ def _kernel_torque(friction, speed):
     from .system import sliding_torque
 
     return sliding_torque(friction, speed)
+
+
+def check_poisson(nu):
+    """Poisson's ratio must lie in (-1, 0.5)."""
+    nu = np.asarray(nu, dtype=float)
+    ok = (nu > -1.0) & (nu < 0.5)
+    check("drill_pipe.poisson_ratio", ok, lambda: f"must lie in (-1, 0.5), got {first_bad(nu, ok):g}")
 
 
 def _check_friction(friction):
@@ -207,8 +229,9 @@ class DrillString:
             raise ConfigError("top_drive.mode", f"must be one of {', '.join(TOP_MODES)}, got {self.top_mode!r}")
         if self.top_mode != "speed":
             _positive("top_drive.inertia", self.top_inertia)
-        if self.top_mode == "pi" and (self.kp < 0 or self.ki <= 0):
-            raise ConfigError("top_drive.ki", "PI mode needs kp >= 0 and ki > 0")
+        if self.top_mode == "pi":
+            _positive("top_drive.kp", self.kp, allow_zero=True)
+            _positive("top_drive.ki", self.ki)
         _check_friction(self.friction)
 
     @classmethod
@@ -220,14 +243,13 @@ class DrillString:
         ``structural_damping_ratio`` ξ gives ``Cs = 2ξ√(k J1)``. Other keywords go to the constructor.
         """
         _positive("drill_pipe.youngs_modulus", youngs_modulus)
-        if not -1.0 < poisson_ratio < 0.5:
-            raise ConfigError("drill_pipe.poisson_ratio", f"must lie in (-1, 0.5), got {poisson_ratio:g}")
+        check_poisson(poisson_ratio)
         G = shear_modulus(youngs_modulus, poisson_ratio)
         k = pipe.torsional_stiffness(G)
         k_bha = bha.torsional_stiffness(G)
         J1 = bha.rotary_inertia
         kw.setdefault("bit_damping", mud_damping_factor * pipe.length)
-        kw.setdefault("string_damping", 2.0 * structural_damping_ratio * math.sqrt(k * J1))
+        kw.setdefault("string_damping", 2.0 * structural_damping_ratio * np.sqrt(k * J1))
         kw.setdefault("stiffness", k)
         kw.setdefault("bit_inertia", J1)
         return cls(stiffness_ratio=k / k_bha, **kw)

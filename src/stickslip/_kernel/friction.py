@@ -1,4 +1,8 @@
-"""Friction laws, written once (numba). Torques are magnitudes for a bit speed magnitude ≥ 0.
+"""Friction laws, written once (numba). Torques are magnitudes for a speed magnitude ≥ 0.
+
+Every model keeps its friction law in a block of :data:`NF` entries of its parameter vector,
+starting at an offset ``o`` of its choosing (the laws read ``P[o + F_*]``), and shares the batch's
+speed–torque table ``(tw, tT)`` for the table law.
 
 While the bit slips in direction ``s = ±1`` the friction torque on it is ``s · T_dyn(|Ω1|)``;
 while it is stuck the friction balances the applied torque up to the static limit ``T_static``.
@@ -16,30 +20,67 @@ import math
 import numpy as np
 from numba import njit
 
-from .layout import I_GAMMA, I_LAW, I_MUC, I_MUS, I_TD, I_TS, I_WR, LAW_COULOMB, LAW_PAVONE
+LAW_COULOMB = 0
+LAW_PAVONE = 1
+LAW_TABLE = 2
+LAWS = {"coulomb": LAW_COULOMB, "pavone": LAW_PAVONE, "table": LAW_TABLE}
+
+# entries of the friction block (relative to its offset)
+F_LAW = 0
+F_TS = 1  # static friction limit (N m)
+F_TD = 2  # Coulomb dynamic torque (N m)
+F_WR = 3  # WOB * bit radius (N m), Pavone
+F_MUS = 4  # static friction coefficient
+F_MUC = 5  # dynamic (Coulomb) friction coefficient
+F_GAMMA = 6  # Pavone decay (s/rad)
+NF = 7
 
 
 @njit(cache=True, inline="always")
-def dynamic_torque(P, tw, tT, speed):
-    """Sliding friction torque magnitude (N·m) at bit speed magnitude ``speed`` (rad/s)."""
-    law = int(P[I_LAW])
+def dynamic_torque(P, o, tw, tT, speed):
+    """Sliding friction torque magnitude (N·m) at speed magnitude ``speed`` (rad/s)."""
+    law = int(P[o + F_LAW])
     if law == LAW_COULOMB:
-        return P[I_TD]
+        return P[o + F_TD]
     if law == LAW_PAVONE:
-        return P[I_WR] * (P[I_MUC] + (P[I_MUS] - P[I_MUC]) * math.exp(-P[I_GAMMA] * speed))
+        mus = P[o + F_MUS]
+        muc = P[o + F_MUC]
+        return P[o + F_WR] * (muc + (mus - muc) * math.exp(-P[o + F_GAMMA] * speed))
     return np.interp(speed, tw, tT)
 
 
 @njit(cache=True, inline="always")
-def static_torque(P):
-    """Static friction limit (N·m): the largest torque a stuck bit holds."""
-    return P[I_TS]
+def static_torque(P, o):
+    """Static friction limit (N·m): the largest torque a stuck contact holds."""
+    return P[o + F_TS]
 
 
 @njit(cache=True)
-def dynamic_torque_array(P, tw, tT, speeds):
+def dynamic_torque_array(P, o, tw, tT, speeds):
     """:func:`dynamic_torque` over an array of speed magnitudes (rad/s)."""
     out = np.empty(speeds.shape[0])
     for i in range(speeds.shape[0]):
-        out[i] = dynamic_torque(P, tw, tT, abs(speeds[i]))
+        out[i] = dynamic_torque(P, o, tw, tT, abs(speeds[i]))
     return out
+
+
+def pack_friction(f, n):
+    """``(block (n, NF), tw, tT)``: a friction record (fields scalars or arrays over n points)."""
+    from ..params import Coulomb, Pavone
+
+    B = np.zeros((n, NF))
+    B[:, F_TS] = f.static_torque
+    tw, tT = np.zeros(2), np.zeros(2)
+    if isinstance(f, Coulomb):
+        B[:, F_LAW] = LAW_COULOMB
+        B[:, F_TD] = f.dynamic_torque
+    elif isinstance(f, Pavone):
+        B[:, F_LAW] = LAW_PAVONE
+        B[:, F_WR] = np.asarray(f.wob) * np.asarray(f.radius)
+        B[:, F_MUS] = f.static_coefficient
+        B[:, F_MUC] = f.dynamic_coefficient
+        B[:, F_GAMMA] = f.decay
+    else:
+        B[:, F_LAW] = LAW_TABLE
+        tw, tT = np.asarray(f.speeds, float), np.asarray(f.torques, float)
+    return B, tw, tT

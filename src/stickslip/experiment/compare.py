@@ -79,7 +79,7 @@ def _key_dim(key, config=None):
     if not isinstance(key, str) or "." not in key:
         raise ConfigError("key", f"expected a config key 'section.key' such as 'bit.wob', got {key!r}")
     sec, _, name = key.partition(".")
-    for model in MODELS:
+    for model in MODELS():
         if name in SCHEMA[model].get(sec, {}):
             dim = SCHEMA[model][sec][name]
             if dim == "choice" or dim.startswith("list:"):
@@ -87,7 +87,7 @@ def _key_dim(key, config=None):
             return dim
     from ..errors import suggest
 
-    allkeys = sorted({f"{s}.{k}" for m in MODELS for s in SCHEMA[m] for k in SCHEMA[m][s]})
+    allkeys = sorted({f"{s}.{k}" for m in MODELS() for s in SCHEMA[m] for k in SCHEMA[m][s]})
     raise ConfigError(key, f"unknown config key{suggest(key, allkeys)}")
 
 

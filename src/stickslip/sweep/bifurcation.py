@@ -55,21 +55,17 @@ def _check_initial(initial):
 
 def _check_effect(cfg, key, values):
     """Refuse a key that changes nothing in the configured model (e.g. top_drive.torque in speed mode)."""
-    from ..simulate import run_settings
-    from ..system import pack
+    from ..system import pack, run_settings
 
     if values.size < 2:
         return
     try:
-        packed = []
-        for v in (values[0], values[-1]):
-            c = cfg.replace({key: float(v)})
-            P, tw, tT = pack(c.params)
-            duration, G = run_settings(c, stop=True)
-            packed.append(np.concatenate([P, tw, tT, G, [duration, c.get("simulation.max_time") or 0.0]]))
+        c = cfg.with_arrays({key: np.array([values[0], values[-1]], dtype=float)})
+        P, _, _ = pack(c.params, 2)
+        _, G = run_settings(c, stop=True, n=2)
     except ConfigError:
         return  # invalid ends are reported per point
-    if np.array_equal(packed[0], packed[1]):
+    if np.array_equal(P[0], P[1]) and np.array_equal(G[0], G[1]):
         mode = cfg.get("top_drive.mode") if cfg.model == "drill_string" else None
         law = cfg.get("friction.law")
         ctx = f"top_drive.mode = '{mode}', friction.law = '{law}'" if mode else f"friction.law = '{law}'"
@@ -102,28 +98,6 @@ def _chains(shape, along, branches, values):
 
 
 FIRSTS = ("rest", "equilibrium")
-
-
-def _steady_start(cfg, changes):
-    """(state, mode) of steady rotation at a point if it exists and is linearly stable (the
-    kernel's own Newton solve and eigenvalue test), else None (the point then starts from rest)."""
-    from .._kernel import layout as L
-    from .._kernel.integrate import steady_equilibrium
-    from ..simulate import run_settings
-    from ..system import equilibrium, pack
-
-    try:
-        c = cfg.replace(changes)
-        y = equilibrium(c.params, strict=False)
-        _, G = run_settings(c, stop=True)
-    except ConfigError:
-        return None
-    if y is None or not y[L.S_W1] > 0.0:
-        return None
-    P, tw, tT = pack(c.params)
-    sc = np.array([G[L.G_SX], G[L.G_SX], G[L.G_SW], G[L.G_SW], G[L.G_SE]])
-    ok, stable, yeq = steady_equilibrium(P, tw, tT, 1, y, sc, G[L.G_TAU])
-    return (yeq, 1) if ok and stable else None
 
 
 def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_time=None, output=None,
@@ -173,7 +147,8 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
         return out
 
     if chains is not None:
-        # the first point of each chain: from rest, or (by default for down sweeps) from steady rotation
+        # the first point of each chain: from rest, or (by default for down sweeps) from steady
+        # rotation where it exists and is linearly stable (the engine's Newton solve and eigenvalues)
         for block in blocks:
             if block["after"] is None:
                 seed = {}
@@ -181,9 +156,7 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
                     pos = int(block["chains"][r, 0])
                     p = int(block["points"][pos])
                     if first_of[branches[p // ngrid]] == "equilibrium":
-                        s0 = _steady_start(cfg, changes_of({"points": [p]})[0])
-                        if s0 is not None:
-                            seed[pos] = s0
+                        seed[pos] = "stable"
                 block["seed"] = seed
 
     spec = {
@@ -231,7 +204,7 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
         "steady_tolerance": float(cfg.get("simulation.steady_tolerance")),
         "block_size": block_size,
         "n_points": ntot,
-        "n_not_converged": int(np.sum(status == "not converged")),
+        "n_not_converged": int(np.sum(np.char.startswith(status.astype(str), "not converged"))),
         "n_failed": int(np.sum(np.char.startswith(status.astype(str), "failed"))),
         "stickslip_version": __version__,
     })

@@ -7,19 +7,16 @@ plain arrays keyed by the sweep variable names.
 
 from __future__ import annotations
 
-import math
 import threading
 
 import numpy as np
 
 from .._kernel import layout as L
-from .._kernel.integrate import continuation_start as _kernel_continuation_start
-from .._kernel.integrate import run_batch, run_chains
-from ..config import load_config
+from .._kernel.codes import REGIMES, STATUSES
+from ..config import _check_key, _parse, load_config
 from ..errors import StickSlipError
 from ..metrics import severity
-from ..simulate import run_settings
-from ..system import REGIMES, STATUSES, initial_state, pack
+from ..system import run_settings
 
 __all__ = ["OUTPUTS", "continuation_start", "prepare", "run_points"]
 
@@ -32,45 +29,94 @@ OUTPUTS = {
     "bit_speed_max": "rad/s", "bit_speed_min": "rad/s", "bit_speed_mean": "rad/s", "period": "s",
     "stick_fraction": "1", "severity": "1", "regime": "", "status": "", "time_to_steady": "s",
 }
+_INITIALS = {"rest": L.INIT_REST, "equilibrium": L.INIT_EQUILIBRIUM, "stable": L.INIT_STABLE}
+
+
+def _columns(base, keys, rows, errors, idx):
+    """SI arrays of the swept keys over the points ``idx`` (unit strings parsed; a value that does
+    not parse fails its point)."""
+    cols = {}
+    for k in keys:
+        raw = [rows[i][k] for i in idx]
+        if all(isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool) for v in raw):
+            cols[k] = np.asarray(raw, dtype=float)
+            continue
+        dim = _check_key(base.model, k)
+        col = np.full(len(idx), np.nan)
+        for j, (i, v) in enumerate(zip(idx, raw)):
+            try:
+                col[j] = _parse(k, dim, v, base.model)
+            except StickSlipError as exc:
+                errors[i] = f"failed: {exc}"
+        cols[k] = col
+    return cols
+
+
+def _point_error(base, changes, exc):
+    """The point's own error message (the scalar path names its own value)."""
+    try:
+        run_settings(base.replace(changes) if changes else base, stop=True)
+    except StickSlipError as own:
+        return f"failed: {own}"
+    return f"failed: {exc}"
+
+
+def _pack_group(base, keys, cols, alive, init):
+    """Pack the alive points of one group at once; raises the first StickSlipError with its mask."""
+    m = int(alive.sum())
+    cfg = base.with_arrays({k: v[alive] for k, v in cols.items()}) if keys else base
+    P, tw, tT = base.spec.pack(cfg.params, m)
+    _, G = run_settings(cfg, stop=True, n=m, initial=init)
+    return P, tw, tT, G
 
 
 def prepare(config, points, *, initial="rest"):
-    """Kernel arrays for each point; a point whose config is invalid gets its error message."""
+    """Engine inputs of every point, evaluated over all points at once (no per-point Python).
+
+    The base config is validated and packed once; the swept keys are evaluated as arrays through
+    the model's own builder (derived parameters included: WOB → friction torques, geometry →
+    stiffness). A point with invalid values gets its own ``failed: <field>: <reason>``.
+    Returns ``(Pm, Gm, Y0, M0, tw, tT, errors)``.
+    """
     base = load_config(config)
+    eng = base.spec.engine
     n = len(points)
-    Pm = np.zeros((n, L.NP))
+    P0, tw, tT = base.spec.pack(base.params, 1)
+    Pm = np.repeat(P0, n, axis=0)
     Gm = np.zeros((n, L.NG))
-    Y0 = np.zeros((n, L.NS))
-    M0 = np.full(n, L.AUTO, dtype=np.int64)
+    Y0 = np.zeros((n, eng.NS))
+    M0 = np.full(n, 99, dtype=np.int64)
     errors = [None] * n
-    tw = tT = None
-    for i, changes in enumerate(points):
-        try:
-            cfg = base.replace(changes) if changes else base
-            duration, G = run_settings(cfg, stop=True)
-            P, tw_i, tT_i = pack(cfg.params)
-            y0, m0 = initial_state(cfg.params, "rest" if initial != "equilibrium" else "equilibrium")
-        except StickSlipError as exc:
-            errors[i] = f"failed: {exc}"
-            continue
-        if tw is None:
-            tw, tT = tw_i, tT_i
-        elif not (np.array_equal(tw, tw_i) and np.array_equal(tT, tT_i)):
-            errors[i] = "failed: friction.speeds/torques: a batch shares one friction table"
-            continue
-        G[L.G_TEND] = cfg.get("simulation.max_time") or duration
-        Pm[i], Gm[i], Y0[i], M0[i] = P, G, y0, m0
-    if tw is None:
-        tw, tT = np.zeros(2), np.zeros(2)
+    groups = {}
+    for i, ch in enumerate(points):
+        groups.setdefault(tuple(ch), []).append(i)
+    for keys, idx in groups.items():
+        idx = np.asarray(idx, dtype=np.int64)
+        cols = _columns(base, keys, points, errors, idx)
+        alive = np.array([errors[i] is None for i in idx], dtype=bool)
+        while alive.any():
+            try:
+                P, _, _, G = _pack_group(base, keys, cols, alive, initial)
+            except StickSlipError as exc:
+                live = np.flatnonzero(alive)
+                bad = live if exc.where is None or np.shape(exc.where) != live.shape else live[exc.where]
+                for j in bad:
+                    errors[idx[j]] = _point_error(base, points[idx[j]], exc)
+                alive[bad] = False
+                continue
+            sel = idx[alive]
+            Pm[sel], Gm[sel] = P, G
+            break
     return Pm, Gm, Y0, M0, tw, tT, errors
 
 
-def continuation_start(P, state, mode):
+def continuation_start(config, state, mode):
     """``(y0, mode0)`` of a continuation step from a predecessor's final ``state`` and ``mode``:
-    the kernel's own rule (:func:`stickslip._kernel.integrate.continuation_start`, which
-    ``run_chains`` applies along a chain), for chains cut into blocks."""
-    y0 = np.empty(L.NS)
-    m0 = _kernel_continuation_start(P, np.asarray(state, dtype=float), int(mode), y0)
+    the engine's own rule (``continuation_start``, which ``run_chains`` applies along a chain), for
+    chains cut into blocks. ``config`` gives the model and the new point's parameters (as ``P``)."""
+    eng, P = config
+    y0 = np.empty(eng.NS)
+    m0 = eng.continuation_start(P, np.asarray(state, dtype=float), int(mode), y0)
     return y0, int(m0)
 
 
@@ -99,22 +145,29 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         Arrays of length ``len(points)`` keyed as :data:`OUTPUTS`, plus ``final_state`` (n, 5) and
         ``final_mode`` (n,), the state and mode each run ended in (to continue from).
     """
-    Pm, Gm, Y0, M0, tw, tT, errors = prepare(config, points, initial=initial)
+    base = load_config(config)
+    eng = base.spec.engine
+    Pm, Gm, Y0, M0, tw, tT, errors = prepare(base, points, initial=initial)
     n = len(points)
     if start is not None:
         if len(start) != n:
             raise ValueError("start must have one entry per point")
         for i, s0 in enumerate(start):
-            if s0 is not None and errors[i] is None:
-                Y0[i], M0[i] = continuation_start(Pm[i], s0[0], s0[1])
-    R = np.full((n, L.NR), np.nan)
+            if s0 is None or errors[i] is not None:
+                continue
+            if isinstance(s0, str):
+                Gm[i, L.G_INIT] = _INITIALS[s0]
+            else:
+                Y0[i], M0[i] = continuation_start((eng, Pm[i]), s0[0], s0[1])
+                Gm[i, L.G_INIT] = L.INIT_GIVEN
+    R = np.full((n, eng.NR), np.nan)
     ok = np.array([e is None for e in errors], dtype=bool)
     if chains is None:
         idx = np.flatnonzero(ok)
         if idx.size:
-            Rb = np.empty((idx.size, L.NR))
+            Rb = np.empty((idx.size, eng.NR))
             with _KERNEL_LOCK:
-                run_batch(Pm[idx], tw, tT, Y0[idx], M0[idx], Gm[idx], Rb)
+                eng.run_batch(Pm[idx], tw, tT, Y0[idx], M0[idx], Gm[idx], Rb)
             R[idx] = Rb
     else:
         lens = {len(c) for c in chains}
@@ -122,48 +175,48 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
             raise ValueError("chains must have equal lengths")
         nc, nj = len(chains), lens.pop()
         ci = np.asarray(chains, dtype=np.int64).reshape(nc, nj)
-        Rc = np.full((nc, nj, L.NR), np.nan)
-        Rc[:, :, L.R_STATUS] = L.ST_FAIL_STEP  # so that a failed predecessor restarts its successor
+        Rc = np.full((nc, nj, eng.NR), np.nan)
+        Rc[:, :, L.R_STATUS] = 2  # so that a failed predecessor restarts its successor
         bad = np.flatnonzero(~ok)
         if bad.size and ok.any():
-            # an invalid point inside a chain: a valid stand-in allowed no step, so the kernel marks it
+            # an invalid point inside a chain: a valid stand-in allowed no step, so the engine marks it
             # failed at once (the successor restarts from its own initial state); its message is kept
             j = int(np.flatnonzero(ok)[0])
-            Pm[bad], Gm[bad], Y0[bad], M0[bad] = Pm[j], Gm[j], Y0[j], L.AUTO
+            Pm[bad], Gm[bad], Y0[bad], M0[bad] = Pm[j], Gm[j], Y0[j], 99
             Gm[bad, L.G_MAXSTEPS] = 0.0
+            Gm[bad, L.G_INIT] = L.INIT_REST
         if nc and nj and ok.any():
             with _KERNEL_LOCK:
-                run_chains(Pm[ci], tw, tT, Y0[ci], M0[ci], Gm[ci], Rc)
-            R[ci.ravel()] = Rc.reshape(nc * nj, L.NR)
-    return summarize(R, errors)
+                eng.run_chains(Pm[ci], tw, tT, Y0[ci], M0[ci], Gm[ci], Rc)
+            R[ci.ravel()] = Rc.reshape(nc * nj, eng.NR)
+    return summarize(R, errors, eng.NS)
 
 
-def summarize(R, errors) -> dict:
-    """Kernel summaries → named arrays (strings for regime and status)."""
+def summarize(R, errors, ns) -> dict:
+    """Engine summaries → named arrays (strings for regime and status), vectorised."""
     n = R.shape[0]
+    st = R[:, L.R_STATUS]
+    rg = R[:, L.R_REGIME]
+    st_code = np.where(np.isfinite(st), st, 1).astype(np.int64)
+    rg_code = np.where(np.isfinite(rg), rg, len(REGIMES) - 1).astype(np.int64)
+    status = np.asarray(STATUSES, dtype=object)[st_code]
+    regime = np.asarray(REGIMES, dtype=object)[rg_code]
+    err = np.array([e is not None for e in errors], dtype=bool)
+    if err.any():
+        status[err] = [e for e in errors if e is not None]
+    failed = err | np.char.startswith(status.astype(str), "failed")
+    regime[failed] = "unknown"
+    keep = ~failed
     out = {k: np.full(n, np.nan) for k in OUTPUTS if k not in ("regime", "status")}
-    regime = np.empty(n, dtype=object)
-    status = np.empty(n, dtype=object)
-    for i in range(n):
-        if errors[i] is not None:
-            regime[i], status[i] = "unknown", errors[i]
-            continue
-        r = R[i]
-        status[i] = STATUSES[int(r[L.R_STATUS])]
-        regime[i] = REGIMES[int(r[L.R_REGIME])] if math.isfinite(r[L.R_REGIME]) else "unknown"
-        if status[i].startswith("failed"):
-            regime[i] = "unknown"
-            continue
-        out["bit_speed_max"][i] = r[L.R_MAX]
-        out["bit_speed_min"][i] = r[L.R_MIN]
-        out["bit_speed_mean"][i] = r[L.R_MEAN]
-        out["period"][i] = r[L.R_PERIOD] if regime[i] == "stick-slip" else np.nan
-        out["stick_fraction"][i] = r[L.R_STICK]
-        out["severity"][i] = severity(regime[i], r[L.R_MAX], r[L.R_MIN], r[L.R_MEAN])
-        out["time_to_steady"][i] = r[L.R_TSTEADY]
+    for k, col in (("bit_speed_max", L.R_MAX), ("bit_speed_min", L.R_MIN), ("bit_speed_mean", L.R_MEAN),
+                   ("stick_fraction", L.R_STICK), ("time_to_steady", L.R_TSTEADY)):
+        out[k][keep] = R[keep, col]
+    ss = keep & (regime == "stick-slip")
+    out["period"][ss] = R[ss, L.R_PERIOD]
+    out["severity"][keep] = severity(regime[keep].astype(str), R[keep, L.R_MAX], R[keep, L.R_MIN], R[keep, L.R_MEAN])
     out["regime"] = regime.astype(str)
     out["status"] = status.astype(str)
-    out["final_state"] = R[:, L.R_Y:L.R_Y + L.NS].copy()
+    out["final_state"] = R[:, L.R_Y:L.R_Y + ns].copy()
     out["final_mode"] = R[:, L.R_MODE].copy()
     return out
 

@@ -1,0 +1,66 @@
+"""Status, regime and mode codes: one table each (code, name, message), decoded in one place.
+
+The kernel writes the codes; :func:`status_name` and :func:`regime_name` turn them into the strings
+of results (``status`` and ``regime`` variables, ``steady_*`` attributes).
+"""
+
+import math
+
+# modes of the bit
+STUCK = 0
+SLIP_POS = 1
+SLIP_NEG = -1
+AUTO = 99  # let the kernel decide from the initial state
+
+# ---- status of a run: (code, name, message)
+ST_CONVERGED = 0
+ST_NOT_CONVERGED = 1
+ST_FAIL_STEP = 2
+ST_FAIL_STEPS = 3
+ST_FAIL_NONFINITE = 4
+ST_RUNAWAY = 5
+ST_NO_EQUILIBRIUM = 6
+STATUS = (
+    (ST_CONVERGED, "converged", "the steady state was reached and verified"),
+    (ST_NOT_CONVERGED, "not converged", "no steady state recognised within the simulated time"),
+    (ST_FAIL_STEP, "failed: step size underflow", "the step size fell below rounding"),
+    (ST_FAIL_STEPS, "failed: too many steps", "the step budget was exhausted"),
+    (ST_FAIL_NONFINITE, "failed: non-finite state", "the state became NaN or infinite"),
+    (ST_RUNAWAY, "not converged: runaway",
+     "the bit speed grows without bound: no stable steady state at this operating point"),
+    (ST_NO_EQUILIBRIUM, "failed: simulation.initial: 'equilibrium' asked for, but no steady rotation exists at this operating point",
+     "an equilibrium start was asked for where there is none"),
+)
+
+# ---- regime of the steady state
+RG_STEADY = 0
+RG_STICK_SLIP = 1
+RG_STUCK = 2
+RG_OSCILLATING = 3
+RG_UNKNOWN = 4
+REGIME = (
+    (RG_STEADY, "steady", "constant rotation at a stable equilibrium"),
+    (RG_STICK_SLIP, "stick-slip", "a limit cycle that stops (or reverses) the bit"),
+    (RG_STUCK, "stuck", "the bit does not turn"),
+    (RG_OSCILLATING, "oscillating", "a slip limit cycle whose amplitude stays above tolerance"),
+    (RG_UNKNOWN, "unknown", "not determined (failed, unstable or unfinished)"),
+)
+
+STATUSES = tuple(s[1] for s in STATUS)
+REGIMES = tuple(r[1] for r in REGIME)
+
+
+def status_name(code) -> str:
+    return STATUSES[int(code)] if math.isfinite(code) else "not converged"
+
+
+def regime_name(code) -> str:
+    return REGIMES[int(code)] if math.isfinite(code) else "unknown"
+
+
+def is_failed(name: str) -> bool:
+    return str(name).startswith("failed")
+
+
+def is_converged(name: str) -> bool:
+    return str(name) == "converged"

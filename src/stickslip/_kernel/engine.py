@@ -1,0 +1,818 @@
+"""The engine: event-driven Dormand–Prince 5(4) with stick/slip modes, written once for every model.
+
+This file is a template. :mod:`.build` compiles one copy of it per model, with the model's kernel
+functions bound as the globals below (``NS``, ``rhs``, ``stuck_torque``, ... — the contract in
+:mod:`stickslip.models.base`); it is never imported as it is.
+
+The bit is in one of three modes: stuck (bit speed ≡ 0, the friction balances the torque the bit must
+hold), slipping forwards or slipping backwards. Mode switches happen at located events:
+
+* slipping → (stuck | reversed): the bit speed crosses zero; the bit sticks if the torque it must hold
+  is within the static limit, otherwise it slips on in the direction of that torque;
+* stuck → slipping: the torque the bit must hold reaches the static limit.
+
+An event is located on the step's quartic dense output by the Illinois method, then the state at the
+event is recomputed by a Runge–Kutta step of exactly the event's length, so no step ever straddles a
+switch and the result does not depend on any smoothing or on the output step.
+
+The same function detects the steady state on the fly (the sweep engine stops there):
+
+* a periodic cycle: the state (all but the bit angle) at successive maxima of the bit speed — a
+  Poincaré section — repeats after 1…6 returns to within ``sstol`` of the scales; a cycle whose
+  amplitude is within tolerance is the equilibrium it circles, reported steady only if that
+  equilibrium is stable (:func:`_classify_cycle`);
+* an equilibrium: all rates below ``sstol`` for ``settle`` seconds, and in slip the Jacobian's
+  eigenvalues all in the left half plane (an unstable equilibrium is not "steady");
+* a geometric decay of the oscillation towards an equilibrium, recognised on the section (Aitken's
+  Δ² limit) and then solved exactly by Newton (verified: converged, stable, still slipping);
+* stuck for good: the same stationarity test while stuck.
+"""
+
+import math
+
+import numpy as np
+from numba import njit, prange
+
+from stickslip._kernel.codes import (
+    AUTO, RG_OSCILLATING, RG_STEADY, RG_STICK_SLIP, RG_STUCK, RG_UNKNOWN, ST_CONVERGED, ST_FAIL_NONFINITE,
+    ST_FAIL_STEP, ST_FAIL_STEPS, ST_NO_EQUILIBRIUM, ST_NOT_CONVERGED, ST_RUNAWAY, STUCK,
+)
+from stickslip._kernel.layout import (
+    G_INIT, G_MAXSTEPS, G_RTOL, G_SSTOL, G_STOP, G_TEND, INIT_EQUILIBRIUM, INIT_GIVEN, INIT_REST,
+    INIT_STABLE, NRH, R_MAX, R_MEAN, R_MIN, R_MODE, R_NSTEPS, R_PERIOD, R_REGIME, R_STATUS, R_STICK, R_T,
+    R_TSTEADY, R_Y,
+)
+
+# Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, Solving ODEs I, table 5.2)
+A21 = 1.0 / 5.0
+A31, A32 = 3.0 / 40.0, 9.0 / 40.0
+A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
+A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
+A61, A62, A63, A64, A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0
+B1, B3, B4, B5, B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+E1, E3, E4, E5, E6, E7 = (-71.0 / 57600.0, 71.0 / 16695.0, -71.0 / 1920.0, 17253.0 / 339200.0,
+                          -22.0 / 525.0, 1.0 / 40.0)
+# quartic dense output (Shampine 1986, as in scipy's RK45): y(θ) = y0 + h Σ_j K_j Σ_k DP[j,k] θ^(k+1)
+DP = np.array([
+    [1.0, -8048581381.0 / 2820520608.0, 8663915743.0 / 2820520608.0, -12715105075.0 / 11282082432.0],
+    [0.0, 0.0, 0.0, 0.0],
+    [0.0, 131558114200.0 / 32700410799.0, -68118460800.0 / 10900136933.0, 87487479700.0 / 32700410799.0],
+    [0.0, -1754552775.0 / 470086768.0, 14199869525.0 / 1410260304.0, -10690763975.0 / 1880347072.0],
+    [0.0, 127303824393.0 / 49829197408.0, -318862633887.0 / 49829197408.0, 701980252875.0 / 199316789632.0],
+    [0.0, -282668133.0 / 205662961.0, 2019193451.0 / 616988883.0, -1453857185.0 / 822651844.0],
+    [0.0, 40617522.0 / 29380423.0, -110615467.0 / 29380423.0, 69997945.0 / 29380423.0],
+])
+
+NB = 16  # Poincaré section ring buffer
+MAXLAG = 6  # longest period (in returns to the section) recognised
+EV_ZERO = 0  # slip: s·Ω1 reaches zero
+EV_BREAK = 1  # stuck: |torque to hold| − T_static reaches zero
+EV_ACCEL = 2  # slip: dΩ1/dt changes sign (extremum of the bit speed)
+NR = NRH + NS  # summary vector: header and final state
+NSCAN = 512  # grid of the scan for the fastest steady speed
+
+
+# ------------------------------------------------------------------ one step
+@njit(cache=True)
+def _step(P, tw, tT, mode, y, h, K, yt, ynew):
+    """One DP5 step of size h from y; K[0] = f(y) on entry, K[1..6] and ynew on exit (FSAL)."""
+    for i in range(NS):
+        yt[i] = y[i] + h * (A21 * K[0, i])
+    rhs(P, tw, tT, mode, yt, K, 1)
+    for i in range(NS):
+        yt[i] = y[i] + h * (A31 * K[0, i] + A32 * K[1, i])
+    rhs(P, tw, tT, mode, yt, K, 2)
+    for i in range(NS):
+        yt[i] = y[i] + h * (A41 * K[0, i] + A42 * K[1, i] + A43 * K[2, i])
+    rhs(P, tw, tT, mode, yt, K, 3)
+    for i in range(NS):
+        yt[i] = y[i] + h * (A51 * K[0, i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
+    rhs(P, tw, tT, mode, yt, K, 4)
+    for i in range(NS):
+        yt[i] = y[i] + h * (A61 * K[0, i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i] + A65 * K[4, i])
+    rhs(P, tw, tT, mode, yt, K, 5)
+    for i in range(NS):
+        ynew[i] = y[i] + h * (B1 * K[0, i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i] + B6 * K[5, i])
+    rhs(P, tw, tT, mode, ynew, K, 6)
+
+
+@njit(cache=True)
+def _error_norm(y, ynew, K, h, rtol, sc):
+    s = 0.0
+    for i in range(NS):
+        e = h * (E1 * K[0, i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i] + E7 * K[6, i])
+        d = rtol * max(abs(y[i]), abs(ynew[i]), sc[i])
+        s += (e / d) ** 2
+    return math.sqrt(s / NS)
+
+
+@njit(cache=True)
+def _dense(y, K, h, th, out):
+    """State at fraction θ of the step (quartic interpolant, 4th order)."""
+    t2 = th * th
+    t3 = t2 * th
+    t4 = t3 * th
+    for i in range(NS):
+        acc = 0.0
+        for j in range(7):
+            acc += K[j, i] * (DP[j, 0] * th + DP[j, 1] * t2 + DP[j, 2] * t3 + DP[j, 3] * t4)
+        out[i] = y[i] + h * acc
+
+
+# ------------------------------------------------------------------ events
+@njit(cache=True)
+def _event(kind, P, tw, tT, mode, y, K, h, th, ytmp, dtmp):
+    _dense(y, K, h, th, ytmp)
+    if kind == EV_ZERO:
+        return (1.0 if mode > 0 else -1.0) * ytmp[BIT_SPEED]
+    if kind == EV_BREAK:
+        return abs(stuck_torque(P, tw, tT, ytmp)) - static_torque(P)
+    rhs(P, tw, tT, mode, ytmp, dtmp, 0)
+    return dtmp[0, BIT_SPEED]
+
+
+@njit(cache=True)
+def _locate(kind, P, tw, tT, mode, y, K, h, a, ga, b, gb, ytmp, dtmp):
+    """Illinois (modified regula falsi) root of an event function on θ ∈ [a, b]; returns θ."""
+    side = 0
+    c = b
+    for _ in range(80):
+        c = (a * gb - b * ga) / (gb - ga)
+        gc = _event(kind, P, tw, tT, mode, y, K, h, c, ytmp, dtmp)
+        if gc == 0.0:
+            return c
+        if (gc > 0.0) == (gb > 0.0):
+            b, gb = c, gc
+            if side == -1:
+                ga *= 0.5
+            side = -1
+        else:
+            a, ga = c, gc
+            if side == 1:
+                gb *= 0.5
+            side = 1
+        if b - a <= 1e-14:
+            break
+    return c
+
+
+@njit(cache=True)
+def _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp):
+    """Fraction θ ≤ 1 of the step at which the mode's switching function crosses zero, or 2.
+
+    The function is also checked at mid-step, so that a crossing and return inside one step — a
+    brief breakaway or a grazing stop — is not stepped over.
+    """
+    if mode == STUCK:
+        g1 = abs(stuck_torque(P, tw, tT, ynew)) - Ts
+        gm = _event(EV_BREAK, P, tw, tT, mode, y, K, hh, 0.5, ytmp, dtmp)
+        g0 = min(abs(stuck_torque(P, tw, tT, y)) - Ts, 0.0)
+        if gm > 0.0:
+            return _locate(EV_BREAK, P, tw, tT, mode, y, K, hh, 0.0, g0, 0.5, gm, ytmp, dtmp)
+        if g1 > 0.0:
+            return _locate(EV_BREAK, P, tw, tT, mode, y, K, hh, 0.5, gm, 1.0, g1, ytmp, dtmp)
+        return 2.0
+    s = 1.0 if mode > 0 else -1.0
+    g1 = s * ynew[BIT_SPEED]
+    gm = _event(EV_ZERO, P, tw, tT, mode, y, K, hh, 0.5, ytmp, dtmp)
+    g0 = max(s * y[BIT_SPEED], 0.0)
+    if gm < 0.0:
+        return _locate(EV_ZERO, P, tw, tT, mode, y, K, hh, 0.0, g0, 0.5, gm, ytmp, dtmp)
+    if g1 < 0.0:
+        return _locate(EV_ZERO, P, tw, tT, mode, y, K, hh, 0.5, gm, 1.0, g1, ytmp, dtmp)
+    return 2.0
+
+
+@njit(cache=True)
+def _new_mode(P, tw, tT, mode, y, Ts):
+    """Mode after a switching event at state y (the bit speed is set to zero at a stop)."""
+    if mode == STUCK:
+        return 1 if stuck_torque(P, tw, tT, y) > 0.0 else -1
+    y[BIT_SPEED] = 0.0
+    tq = stuck_torque(P, tw, tT, y)
+    if abs(tq) <= Ts:
+        return STUCK
+    return 1 if tq > 0.0 else -1
+
+
+@njit(cache=True)
+def initial_mode(P, tw, tT, y):
+    """Mode of a state: the sign of the bit speed, or at zero stuck if the static limit holds."""
+    if y[BIT_SPEED] > 0.0:
+        return 1
+    if y[BIT_SPEED] < 0.0:
+        return -1
+    tq = stuck_torque(P, tw, tT, y)
+    if abs(tq) <= static_torque(P):
+        return STUCK
+    return 1 if tq > 0.0 else -1
+
+
+# ------------------------------------------------------------------ equilibria and their stability
+@njit(cache=True)
+def _jacobian(P, tw, tT, mode, y, sc, idx, n, J, F):
+    """Central-difference Jacobian of the slip-mode right-hand side over the dynamic states."""
+    yp = y.copy()
+    ym = y.copy()
+    for c in range(n):
+        j = idx[c]
+        d = 1e-7 * max(abs(y[j]), sc[j])
+        yp[:] = y
+        ym[:] = y
+        yp[j] += d
+        ym[j] -= d
+        rhs(P, tw, tT, mode, yp, F, 0)
+        rhs(P, tw, tT, mode, ym, F, 1)
+        for r in range(n):
+            J[r, c] = (F[0, idx[r]] - F[1, idx[r]]) / (2.0 * d)
+
+
+@njit(cache=True)
+def _solve_in_place(A, b, n):
+    """Solve A x = b by Gaussian elimination with partial pivoting; x overwrites b.
+    Returns False if A is singular to working precision (A is destroyed)."""
+    scale = 0.0
+    for i in range(n):
+        for j in range(n):
+            scale = max(scale, abs(A[i, j]))
+    if scale == 0.0:
+        return False
+    for c in range(n):
+        p = c
+        for r in range(c + 1, n):
+            if abs(A[r, c]) > abs(A[p, c]):
+                p = r
+        if abs(A[p, c]) <= 1e-13 * scale:
+            return False
+        if p != c:
+            for j in range(n):
+                A[c, j], A[p, j] = A[p, j], A[c, j]
+            b[c], b[p] = b[p], b[c]
+        for r in range(c + 1, n):
+            m = A[r, c] / A[c, c]
+            for j in range(c, n):
+                A[r, j] -= m * A[c, j]
+            b[r] -= m * b[c]
+    for c in range(n - 1, -1, -1):
+        acc = b[c]
+        for j in range(c + 1, n):
+            acc -= A[c, j] * b[j]
+        b[c] = acc / A[c, c]
+    return True
+
+
+@njit(cache=True)
+def jacobian_eigenvalues(P, tw, tT, mode, y, sc):
+    """Eigenvalues (1/s) of the slip-mode Jacobian at y over the dynamic states (linear stability)."""
+    idx = np.empty(NS, dtype=np.int64)
+    n = dynamic_states(P, idx)
+    J = np.empty((n, n))
+    F = np.empty((2, NS))
+    _jacobian(P, tw, tT, mode, y, sc, idx, n, J, F)
+    return np.linalg.eigvals(J.astype(np.complex128))
+
+
+@njit(cache=True)
+def steady_equilibrium(P, tw, tT, mode, y, sc, tau):
+    """Newton solve of f(y) = 0 in slip ``mode`` from a nearby state; stability of the solution.
+
+    Returns (ok, stable, yeq): ``ok`` if Newton converged to an equilibrium that still slips in
+    ``mode``, ``stable`` if all eigenvalues of the Jacobian there lie in the left half-plane.
+    """
+    idx = np.empty(NS, dtype=np.int64)
+    n = dynamic_states(P, idx)
+    J = np.empty((n, n))
+    F = np.empty((2, NS))
+    f = np.empty(n)
+    yeq = y.copy()
+    ok = False
+    for _ in range(30):
+        rhs(P, tw, tT, mode, yeq, F, 0)
+        small = True
+        for r in range(n):
+            f[r] = F[0, idx[r]]
+            if not math.isfinite(f[r]):
+                return False, False, yeq
+            if abs(f[r]) * tau > 1e-13 * sc[idx[r]]:
+                small = False
+        if small:
+            ok = True
+            break
+        _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
+        if not _solve_in_place(J, f, n):
+            return False, False, yeq  # singular: no isolated equilibrium (e.g. free rotation)
+        for r in range(n):
+            yeq[idx[r]] -= f[r]
+    s = 1.0 if mode > 0 else -1.0
+    if not ok or s * yeq[BIT_SPEED] <= 0.0:
+        return False, False, yeq
+    _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
+    ev = np.linalg.eigvals(J.astype(np.complex128))
+    for v in ev:
+        if v.real >= 0.0:
+            return True, False, yeq
+    return True, True, yeq
+
+
+@njit(cache=True)
+def steady_speed(P, tw, tT, nscan):
+    """The fastest root of the model's steady speed balance (rad/s), NaN if there is none.
+
+    The model's ``speed_range`` brackets it (equal ends: the speed is imposed); the balance is
+    scanned from the top down on ``nscan`` cells and the first sign change bisected to rounding.
+    """
+    lo, hi = speed_range(P, tw, tT)
+    if lo == hi:
+        return lo
+    if not (hi > lo and math.isfinite(lo) and math.isfinite(hi)):
+        return np.nan
+    fb = speed_balance(P, tw, tT, hi)
+    if fb == 0.0:
+        return hi
+    b = hi
+    for q in range(nscan - 1, -1, -1):
+        a = lo + (hi - lo) * q / nscan
+        fa = speed_balance(P, tw, tT, a)
+        if fa == 0.0:
+            return a if q > 0 else np.nan  # a root at the bottom of the range only is no rotation
+        if (fa < 0.0) != (fb < 0.0):
+            for _ in range(2000):
+                m = 0.5 * (a + b)
+                if m <= a or m >= b or b - a <= 1e-15 * max(abs(b), 1e-300):
+                    break
+                fm = speed_balance(P, tw, tT, m)
+                if fm == 0.0:
+                    return m
+                if (fm < 0.0) == (fa < 0.0):
+                    a, fa = m, fm
+                else:
+                    b, fb = m, fm
+            return a if abs(fa) < abs(fb) else b
+        b, fb = a, fa
+    return np.nan
+
+
+@njit(cache=True)
+def steady_rotation(P, tw, tT, y):
+    """State of steady rotation at the operating point into y; returns False if none exists."""
+    w = steady_speed(P, tw, tT, 4 * NSCAN)
+    if not math.isfinite(w):
+        return False
+    fill_steady(P, tw, tT, w, y)
+    return True
+
+
+@njit(cache=True)
+def point_scales(P, tw, tT, sc):
+    """Per-state scales into sc (rtol floor, periodicity and stationarity tests); returns τ (s)."""
+    w = steady_speed(P, tw, tT, NSCAN)
+    return scales(P, tw, tT, abs(w) if math.isfinite(w) else 0.0, sc)
+
+
+# ------------------------------------------------------------------ output and summaries
+@njit(cache=True)
+def _record(P, tw, tT, mode, st, io, out_y, out_o, out_mode):
+    for i in range(NS):
+        out_y[io, i] = st[i]
+    outputs(P, tw, tT, mode, st, out_o, io)
+    out_mode[io] = mode
+
+
+@njit(cache=True)
+def _set_steady(res, w, t_from, regime):
+    """Summary of a steady state: constant bit speed w (rad/s), from time t_from (s)."""
+    res[R_REGIME] = regime
+    res[R_PERIOD] = np.nan
+    res[R_MAX] = w
+    res[R_MIN] = w
+    res[R_MEAN] = w
+    res[R_STICK] = 1.0 if regime == RG_STUCK else 0.0
+    res[R_TSTEADY] = t_from
+
+
+@njit(cache=True)
+def _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, cycles, res):
+    """Metrics over the last ``m`` returns to the section, which span ``cycles`` cycles.
+
+    Extremes over those returns; mean speed Δφ1/Δt and stick fraction from the exact event data;
+    the period is the time between breakaways (a cycle may hold several, e.g. a period-doubled
+    orbit), or the cycle time when the bit never sticks.
+    """
+    cur = (nsec - 1) % NB
+    old = (nsec - 1 - m) % NB
+    span = sec_t[cur] - sec_t[old]
+    mx = -np.inf
+    mn = np.inf
+    for q in range(m):
+        rr = (nsec - 1 - q) % NB
+        mx = max(mx, sec_y[rr, BIT_SPEED])
+        mn = min(mn, sec_aux[rr, 1])
+    stick = (sec_aux[cur, 0] - sec_aux[old, 0]) / span
+    nb = sec_aux[cur, 2] - sec_aux[old, 2]
+    res[R_PERIOD] = span / nb if nb > 0 else span / cycles
+    res[R_MAX] = mx
+    res[R_MIN] = mn
+    res[R_MEAN] = (sec_y[cur, BIT_ANGLE] - sec_y[old, BIT_ANGLE]) / span
+    res[R_STICK] = stick
+    res[R_TSTEADY] = sec_t[old]
+    res[R_REGIME] = RG_STICK_SLIP if (stick > 0.0 or mn <= 0.0) else RG_OSCILLATING
+
+
+@njit(cache=True)
+def _classify_cycle(P, tw, tT, mode, ysec, sc, tau, sstol, res):
+    """The one classification of a recognised cycle (single runs and sweeps alike).
+
+    A slip cycle whose amplitude is within ``sstol`` of the speed scale is no cycle: it is the
+    equilibrium it circles, steady if that equilibrium is stable (the bit speed is then its exact
+    value), unknown otherwise. Returns False if the cycle is not accepted as a steady state.
+    """
+    if res[R_REGIME] != RG_OSCILLATING or res[R_MAX] - res[R_MIN] > sstol * sc[BIT_SPEED]:
+        return True
+    ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, ysec, sc, tau)
+    if ok and stable:
+        _set_steady(res, yeq[BIT_SPEED], res[R_TSTEADY], RG_STEADY)
+        return True
+    res[R_REGIME] = RG_UNKNOWN
+    return False
+
+
+@njit(cache=True)
+def _decays_to_rest(sec_y, sec_aux, nsec):
+    """True if the last four peak-to-trough amplitudes of Ω1 shrink geometrically towards zero.
+
+    Amplitudes a_k = peak − preceding trough (no stick in between). With two consistent ratios
+    r = Δa_{k+1}/Δa_k in (0, 1), Aitken's Δ² limit of the sequence must vanish (< 1 % of the last
+    amplitude): a decaying oscillation about a stable equilibrium, not the approach to a limit cycle.
+    """
+    a = np.empty(4)
+    for q in range(4):
+        rr = (nsec - 4 + q) % NB
+        if not math.isfinite(sec_aux[rr, 1]):
+            return False
+        a[q] = sec_y[rr, BIT_SPEED] - sec_aux[rr, 1]
+    r0 = (nsec - 4) % NB
+    r3 = (nsec - 1) % NB
+    if sec_aux[r3, 0] != sec_aux[r0, 0]:
+        return False
+    d1 = a[1] - a[0]
+    d2 = a[2] - a[1]
+    d3 = a[3] - a[2]
+    if not (d1 < 0.0 and d2 < 0.0 and d3 < 0.0):
+        return False
+    q1 = d2 / d1
+    q2 = d3 / d2
+    if not (0.0 < q1 < 1.0 and 0.0 < q2 < 1.0 and abs(q1 - q2) <= 0.05 * q2):
+        return False
+    a_inf = a[3] - d3 * d3 / (d3 - d2)
+    return abs(a_inf) <= 0.01 * a[3]
+
+
+@njit(cache=True)
+def _repeat_lag(sec_y, nsec, sc, sstol):
+    """Smallest lag m (returns to the section) after which the section state repeats, or 0."""
+    cur = (nsec - 1) % NB
+    for m in range(1, min(nsec - 1, MAXLAG) + 1):
+        prv = (nsec - 1 - m) % NB
+        same = True
+        for i in range(NS):
+            if i != BIT_ANGLE and abs(sec_y[cur, i] - sec_y[prv, i]) > sstol * sc[i]:
+                same = False
+                break
+        if same:
+            return m
+    return 0
+
+
+@njit(cache=True)
+def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, y, dy, t, res):
+    """Best estimate over the last returns to the section when no steady state was recognised.
+
+    With fewer than two returns the run is still in its transient, runs away, or sits at an
+    equilibrium: a stable one it has not settled on for long enough is reported steady; an unstable
+    one (e.g. an "equilibrium" start inside the stick-slip range, never left for want of a
+    perturbation) is reported with regime unknown. Returns the status.
+    """
+    if nsec >= 2:
+        m = min(nsec, NB // 2) - 1
+        _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, m, res)
+        return ST_NOT_CONVERGED
+    if mode == STUCK:
+        _set_steady(res, 0.0, t, RG_STUCK)
+        return ST_NOT_CONVERGED
+    ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, y, sc, tau)
+    if not stable and y[BIT_SPEED] * dy > 0.0 and abs(y[BIT_SPEED]) > 2.0 * sc[BIT_SPEED]:
+        _set_steady(res, y[BIT_SPEED], t, RG_UNKNOWN)
+        return ST_RUNAWAY
+    _set_steady(res, y[BIT_SPEED], t, RG_STEADY if (stable or not ok) else RG_UNKNOWN)
+    return ST_NOT_CONVERGED
+
+
+# ------------------------------------------------------------------ the integrator
+@njit(cache=True)
+def integrate(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res):
+    """Integrate one run from ``y0`` at t = 0 to ``G[G_TEND]`` (or to its steady state, if G[G_STOP]).
+
+    Parameters
+    ----------
+    P : float64[NP]  the model's parameter vector
+    tw, tT : float64[:]  friction table speeds (rad/s) and torques (N·m), used by the table law
+    y0 : float64[NS]  initial state (used as given with ``G[G_INIT] = INIT_GIVEN``);
+    mode0 : int  initial mode or AUTO
+    G : float64[NG]  integrator settings (see :mod:`.layout`)
+    out_t : float64[n]  output times (may be empty); out_y (n, NS), out_o (n, NOUT), out_mode (n,)
+        are filled at those times (left untouched beyond an early stop)
+    res : float64[NR]  summary, filled on return (see layout R_*)
+    """
+    for i in range(NR):
+        res[i] = np.nan
+    sc = np.empty(NS)
+    tau = point_scales(P, tw, tT, sc)
+    y = y0.copy()
+    mode = mode0
+    init = int(G[G_INIT])
+    if init != INIT_GIVEN:
+        mode = AUTO
+        ok = False
+        if init != INIT_REST:
+            ok = steady_rotation(P, tw, tT, y)
+            if ok and init == INIT_STABLE:
+                ok, stable, yeq = steady_equilibrium(P, tw, tT, 1 if y[BIT_SPEED] > 0 else -1, y, sc, tau)
+                ok = ok and stable
+                if ok:
+                    y[:] = yeq
+            if not ok and init == INIT_EQUILIBRIUM:
+                res[R_STATUS] = ST_NO_EQUILIBRIUM
+                res[R_REGIME] = RG_UNKNOWN
+                res[R_T] = 0.0
+                res[R_NSTEPS] = 0
+                return
+        if not ok:
+            for i in range(NS):
+                y[i] = 0.0
+            impose(P, y)
+    _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res)
+
+
+@njit(cache=True)
+def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
+    rtol = G[G_RTOL]
+    t_end = G[G_TEND]
+    settle = 4.0 * math.pi * tau
+    sstol = G[G_SSTOL]
+    stop = G[G_STOP] > 0.5
+    maxsteps = int(G[G_MAXSTEPS])
+    Ts = static_torque(P)
+
+    if mode == AUTO:
+        mode = initial_mode(P, tw, tT, y)
+    if mode == STUCK:
+        y[BIT_SPEED] = 0.0
+    K = np.empty((7, NS))
+    yt = np.empty(NS)
+    ynew = np.empty(NS)
+    ytmp = np.empty(NS)
+    dtmp = np.empty((1, NS))
+    rhs(P, tw, tT, mode, y, K, 0)
+
+    nout = out_t.shape[0]
+    io = 0
+    while io < nout and out_t[io] <= 0.0:
+        _record(P, tw, tT, mode, y, io, out_y, out_o, out_mode)
+        io += 1
+
+    # section: time, state, and (cumulative stuck time, min Ω1 since last, cumulative breakaways)
+    sec_t = np.zeros(NB)
+    sec_y = np.zeros((NB, NS))
+    sec_aux = np.zeros((NB, 3))
+    nbreak = 0
+    nsec = 0
+    stuck_cum = 0.0
+    run_min = np.inf
+    stat_since = -1.0
+    stat_checked = False
+    status = ST_NOT_CONVERGED
+    converged = False
+    t = 0.0
+    h = min(1e-3 * tau, t_end) if t_end > 0.0 else 0.0
+    nsteps = 0
+
+    while t < t_end:
+        if nsteps >= maxsteps:
+            status = ST_FAIL_STEPS
+            break
+        if h <= 1e-14 * max(1.0, t):
+            status = ST_FAIL_STEP
+            break
+        hh = min(h, t_end - t)
+        last = hh == t_end - t
+        _step(P, tw, tT, mode, y, hh, K, yt, ynew)
+        err = _error_norm(y, ynew, K, hh, rtol, sc)
+        if not math.isfinite(err):
+            h = 0.25 * hh
+            if h <= 1e-14 * max(1.0, t):
+                status = ST_FAIL_NONFINITE
+                break
+            continue
+        if err > 1.0:
+            h = hh * max(0.2, 0.9 * err ** -0.2)
+            continue
+        nsteps += 1
+
+        # ---- events inside the accepted step
+        th_ev = _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp)
+        if mode != STUCK:
+            # extremum of Ω1 before the event (or the step end)
+            a0 = K[0, BIT_SPEED]
+            if th_ev <= 1.0:
+                th_end = th_ev
+                a1 = _event(EV_ACCEL, P, tw, tT, mode, y, K, hh, th_end, ytmp, dtmp)
+            else:
+                th_end = 1.0
+                a1 = K[6, BIT_SPEED]
+            if (a0 > 0.0 and a1 < 0.0) or (a0 < 0.0 and a1 > 0.0):
+                th_x = _locate(EV_ACCEL, P, tw, tT, mode, y, K, hh, 0.0, a0, th_end, a1, ytmp, dtmp)
+                _dense(y, K, hh, th_x, ytmp)
+                if a0 < 0.0:  # minimum (a value within rounding of zero is the zero it touches)
+                    wmin = ytmp[BIT_SPEED] if abs(ytmp[BIT_SPEED]) > 1e-12 * sc[BIT_SPEED] else 0.0
+                    run_min = min(run_min, wmin)
+                else:  # maximum: a return to the Poincaré section
+                    row = nsec % NB
+                    sec_t[row] = t + th_x * hh
+                    sec_y[row, :] = ytmp
+                    sec_aux[row, 0] = stuck_cum
+                    sec_aux[row, 1] = run_min
+                    sec_aux[row, 2] = nbreak
+                    run_min = np.inf
+                    nsec += 1
+                    decayed = False
+                    if nsec >= 4 and _decays_to_rest(sec_y, sec_aux, nsec):
+                        # a geometric decay towards steady rotation: solve for that equilibrium
+                        ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, ytmp, sc, tau)
+                        if ok and stable:
+                            decayed = True
+                            _set_steady(res, yeq[BIT_SPEED], sec_t[(nsec - 1) % NB], RG_STEADY)
+                            converged = True
+                            status = ST_CONVERGED
+                            if stop:
+                                t = t + th_x * hh
+                                phi = ytmp[BIT_ANGLE]
+                                y[:] = yeq
+                                y[BIT_ANGLE] = phi
+                                break
+                    if nsec >= 2 and not decayed and not (converged and res[R_REGIME] == RG_STEADY):
+                        m = _repeat_lag(sec_y, nsec, sc, sstol)
+                        if m > 0:
+                            _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, 1, res)
+                            if _classify_cycle(P, tw, tT, mode, ytmp, sc, tau, sstol, res):
+                                converged = True
+                                status = ST_CONVERGED
+                        if converged and stop:
+                            # finish the step at the section point and leave
+                            _dense(y, K, hh, th_x, ytmp)
+                            while io < nout and out_t[io] <= t + th_x * hh:
+                                _dense(y, K, hh, (out_t[io] - t) / hh, ynew)
+                                _record(P, tw, tT, mode, ynew, io, out_y, out_o, out_mode)
+                                io += 1
+                            t = t + th_x * hh
+                            y[:] = ytmp
+                            break
+
+        # ---- dense output up to the event or the step end
+        th_lim = th_ev if th_ev <= 1.0 else 1.0
+        t_lim = t + th_lim * hh
+        while io < nout and (out_t[io] <= t_lim or (last and th_ev > 1.0)):
+            _dense(y, K, hh, min((out_t[io] - t) / hh, 1.0), ytmp)
+            _record(P, tw, tT, mode, ytmp, io, out_y, out_o, out_mode)
+            io += 1
+
+        if th_ev <= 1.0:
+            # recompute the state at the event by a step of exactly that length, then switch mode
+            hev = th_ev * hh
+            _step(P, tw, tT, mode, y, hev, K, yt, ynew)
+            if mode == STUCK:
+                stuck_cum += hev
+            else:
+                run_min = min(run_min, 0.0)
+            t += hev
+            y[:] = ynew
+            if mode == STUCK:
+                nbreak += 1
+            mode = _new_mode(P, tw, tT, mode, y, Ts)
+            rhs(P, tw, tT, mode, y, K, 0)
+            stat_since = -1.0
+            stat_checked = False
+            h = hh
+            continue
+
+        if mode == STUCK:
+            stuck_cum += hh
+        t += hh
+        for i in range(NS):
+            y[i] = ynew[i]
+            K[0, i] = K[6, i]
+        if err == 0.0:
+            h = 10.0 * hh
+        else:
+            h = hh * min(10.0, max(0.2, 0.9 * err ** -0.2))
+
+        # ---- stationarity: equilibrium in slip, or stuck for good
+        still = True
+        for i in range(NS):
+            if i != BIT_ANGLE and abs(K[0, i]) * tau > sstol * sc[i]:
+                still = False
+                break
+        if still:
+            if stat_since < 0.0:
+                stat_since = t
+            elif t - stat_since >= settle and not stat_checked:
+                stat_checked = True
+                if mode == STUCK:
+                    _set_steady(res, 0.0, stat_since, RG_STUCK)
+                    converged = True
+                else:
+                    ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, y, sc, tau)
+                    if ok and stable:
+                        _set_steady(res, yeq[BIT_SPEED], stat_since, RG_STEADY)
+                        converged = True
+                        if stop:
+                            yeq[BIT_ANGLE] = y[BIT_ANGLE]
+                            y[:] = yeq
+                if converged:
+                    status = ST_CONVERGED
+                    if stop:
+                        break
+        else:
+            stat_since = -1.0
+            stat_checked = False
+
+    # outputs at t_end lost to rounding
+    while not (converged and stop) and io < nout and out_t[io] <= t_end * (1.0 + 1e-12) and t >= t_end:
+        _record(P, tw, tT, mode, y, io, out_y, out_o, out_mode)
+        io += 1
+
+    if status == ST_NOT_CONVERGED:
+        status = _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, y,
+                                      K[0, BIT_SPEED], t, res)
+    res[R_STATUS] = status
+    res[R_T] = t
+    res[R_NSTEPS] = nsteps
+    res[R_MODE] = mode
+    for i in range(NS):
+        res[R_Y + i] = y[i]
+
+
+# ------------------------------------------------------------------ batch entry points
+@njit(parallel=True, cache=True)
+def run_batch(Pm, tw, tT, Y0, M0, Gm, R):
+    """Independent runs in parallel: point i from its initial state (Y0[i] / M0[i], or as
+    ``Gm[i, G_INIT]`` says) up to ``Gm[i, G_TEND]`` (or its steady state); summaries in R[i]."""
+    e1 = np.empty(0)
+    e2 = np.empty((0, NS))
+    e3 = np.empty((0, NOUT))
+    for i in prange(Pm.shape[0]):
+        integrate(Pm[i], tw, tT, Y0[i], M0[i], Gm[i], e1, e2, e3, e1, R[i])
+
+
+@njit(cache=True)
+def continuation_start(P, state, mode, y0):
+    """The continuation rule: a point starts from its predecessor's final ``state`` and ``mode``.
+
+    Writes the initial state into ``y0`` and returns the initial mode: the bit angle restarts at
+    zero (it is cyclic), imposed values (e.g. a top speed) take the new point's values, and a stuck
+    predecessor lets the kernel decide the mode from the state.
+    """
+    for i in range(NS):
+        y0[i] = state[i]
+    y0[BIT_ANGLE] = 0.0
+    impose(P, y0)
+    return AUTO if mode == STUCK else mode
+
+
+@njit(parallel=True, cache=True)
+def run_chains(Pm, tw, tT, Y0, M0, Gm, R):
+    """Continuation: chains c in parallel; along a chain, point j starts from point j−1's final state.
+
+    Pm (nc, nj, NP), Y0 (nc, nj, NS), M0 (nc, nj), Gm (nc, nj, NG), R (nc, nj, NR). The first point of
+    a chain, and any point after a failed one, starts from its own Y0/M0 (or as its G_INIT says).
+    """
+    e1 = np.empty(0)
+    e2 = np.empty((0, NS))
+    e3 = np.empty((0, NOUT))
+    for c in prange(Pm.shape[0]):
+        y0 = np.empty(NS)
+        g = np.empty(Gm.shape[2])
+        for j in range(Pm.shape[1]):
+            m0 = M0[c, j]
+            y0[:] = Y0[c, j]
+            g[:] = Gm[c, j]
+            if j > 0 and R[c, j - 1, R_STATUS] <= ST_NOT_CONVERGED:
+                m0 = continuation_start(Pm[c, j], R[c, j - 1, R_Y:R_Y + NS], int(R[c, j - 1, R_MODE]), y0)
+                g[G_INIT] = INIT_GIVEN
+            integrate(Pm[c, j], tw, tT, y0, m0, g, e1, e2, e3, e1, R[c, j])
+
+
+@njit(parallel=True, cache=True)
+def steady_batch(Pm, tw, tT, Y, ok):
+    """Steady rotation of each point (Y[i], ok[i]), stable or not, in parallel."""
+    for i in prange(Pm.shape[0]):
+        ok[i] = steady_rotation(Pm[i], tw, tT, Y[i])

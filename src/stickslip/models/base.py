@@ -1,0 +1,125 @@
+"""The model interface: what a model declares, and the contract its compiled kernel meets.
+
+A model is one module. On the Python side it declares a :class:`Model` (its config schema, how a
+config becomes a parameter record, how a record becomes the kernel's parameter vector, and how a
+run's states and outputs become dataset variables). On the compiled side the same module defines,
+as module-level numba functions and integer constants, the kernel below. :mod:`stickslip._kernel.build`
+binds them into one copy of the engine (integrator, event location, steady-state detection,
+linear stability, output), which is written once for every model.
+
+Kernel contract
+---------------
+Constants (int):
+
+``NS``
+    Number of states. ``y`` is a float64 array of ``NS`` entries, SI.
+``NOUT``
+    Number of outputs recorded at each output time (see ``outputs``).
+``BIT_ANGLE``, ``BIT_SPEED``
+    Indices of the bit angle (rad; cyclic: excluded from every periodicity and stationarity test,
+    reset to 0 between continuation steps) and of the bit speed (rad/s; the stick/slip variable).
+
+Functions (``@njit``; ``P`` the point's parameter vector, ``tw, tT`` the batch's friction table,
+``mode`` the bit's mode: ``STUCK`` = 0, ``+1`` / ``-1`` slipping forwards / backwards):
+
+``rhs(P, tw, tT, mode, y, D, j)``
+    Write ``dy/dt`` into row ``j`` of ``D``. The system is autonomous. In mode ``STUCK`` the bit
+    speed is 0 and must stay 0: ``D[j, BIT_SPEED] = D[j, BIT_ANGLE] = 0``. While slipping in
+    direction ``s`` the bit's friction torque is ``s · T_dyn(|Ω|)``.
+``stuck_torque(P, tw, tT, y) -> float``
+    The torque the bit must hold to stay stuck at state ``y`` (N·m), signed: stuck while
+    ``|stuck_torque| ≤ static_torque``, breaking away in its direction when it exceeds it.
+``static_torque(P) -> float``
+    The static friction limit (N·m).
+``outputs(P, tw, tT, mode, y, O, io)``
+    Write the ``NOUT`` outputs (e.g. torques) at state ``y`` into row ``io`` of ``O``.
+``scales(P, tw, tT, w_nom, sc) -> float``
+    Write a positive absolute scale of each state into ``sc`` (the error control's floor and the
+    unit of the periodicity and stationarity tolerances) and return the slowest time scale τ (s).
+    ``w_nom`` is the steady rotation speed (rad/s; 0 where there is none).
+``speed_range(P, tw, tT) -> (lo, hi)``, ``speed_balance(P, tw, tT, w) -> float``
+    The equilibrium equations reduced to the bit speed: steady rotation is at the fastest root of
+    ``speed_balance`` in ``[lo, hi]`` (the net torque at steady speed ``w``); ``lo == hi`` means the
+    speed is imposed and equals ``lo``.
+``fill_steady(P, tw, tT, w, y)``
+    Write the state of steady rotation at bit speed ``w`` into ``y`` (the engine then refines it
+    by Newton on ``rhs`` and takes its stability from the Jacobian's eigenvalues).
+``impose(P, y)``
+    Write the values the parameters impose on the state (e.g. a top speed in speed control) into
+    ``y``; called on the rest state and on every continuation start.
+``dynamic_states(P, idx) -> n``
+    Write into ``idx`` the indices of the ``n`` states that carry dynamics in slip (not the bit
+    angle, nor a state held constant): the unknowns of the equilibrium and of its Jacobian.
+
+Everything else — the Dormand–Prince steps, locating the events, switching modes, recognising the
+steady state, the summary — is the engine's.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from types import ModuleType
+from typing import Callable
+
+__all__ = ["Model", "Variable"]
+
+
+@dataclass(frozen=True)
+class Variable:
+    """A named quantity: units (pint-readable, SI) and a long name."""
+
+    name: str
+    units: str
+    long_name: str
+
+
+@dataclass(frozen=True)
+class Model:
+    """What a model declares (Python side).
+
+    name : str
+        ``model = "NAME"`` in a config.
+    kernel : module
+        The module holding the compiled kernel (contract above); usually the model's own module.
+    schema : dict
+        ``{section: {key: dimension}}`` of the config keys the model reads (dimensions as in
+        :mod:`stickslip.units`; ``"choice"`` with ``choices``, ``"list:DIM"`` for lists).
+    build : callable
+        ``build(config) -> record``: the frozen, validated parameter record. Written with numpy
+        arithmetic and :func:`stickslip.params.check`, so that it also evaluates arrays of points
+        at once (the sweep engine passes swept keys as arrays).
+    pack : callable
+        ``pack(record, n) -> (P, tw, tT)``: the parameter vectors of ``n`` points, shape (n, NP),
+        and the friction table.
+    states, outputs : tuple of Variable
+        The kernel's states (in order) and outputs (in order).
+    variables : callable
+        ``variables(record, Y, O) -> {name: array}`` from the states ``Y`` (n, NS) and outputs
+        ``O`` (n, NOUT) of a run: the dataset variables (each named in ``dataset_variables``).
+    dataset_variables : tuple of Variable
+        Units and long names of the variables ``variables`` returns.
+    attrs : callable
+        ``attrs(record) -> dict``: the derived parameters written as run attributes.
+    choices, defaults : dict
+        Allowed values of ``choice`` keys, and documented defaults (SI) of optional keys.
+    """
+
+    name: str
+    kernel: ModuleType
+    schema: dict
+    build: Callable
+    pack: Callable
+    states: tuple
+    outputs: tuple
+    variables: Callable
+    dataset_variables: tuple
+    attrs: Callable = lambda record: {}
+    choices: dict = field(default_factory=dict)
+    defaults: dict = field(default_factory=dict)
+
+    @property
+    def engine(self):
+        """The compiled engine bound to this model's kernel."""
+        from .._kernel.build import engine
+
+        return engine(self.kernel)

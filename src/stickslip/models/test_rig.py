@@ -1,0 +1,203 @@
+"""The paper's laboratory rig (eq. 8–9): a DC motor drives a rotor through a low-stiffness string.
+
+::
+
+    J1 Ω1' = k (φ2 − φ1) + cs (Ω2 − Ω1) − C1 Ω1 − T_1
+    Jm Ω2' = kT i − Cm Ω2 − Tf − k (φ2 − φ1) − cs (Ω2 − Ω1)
+    L i'   = V − R i − ke Ω2
+
+State ``y``: rotor angle φ1, twist φ2 − φ1, rotor speed Ω1, motor speed Ω2, armature current i.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+
+import numpy as np
+from numba import njit
+
+from .._kernel.codes import STUCK
+from .._kernel.friction import NF, dynamic_torque, pack_friction
+from .._kernel.friction import static_torque as _static
+from ..config import COMMON
+from ..params import TestRig
+from . import register
+from .base import Model, Variable
+
+PHI, X, W1, W2, I = 0, 1, 2, 3, 4
+NS = 5
+BIT_ANGLE = PHI
+BIT_SPEED = W1
+NOUT = 2  # brake torque on the rotor, motor torque kT·i
+J1, JM, K, C1, CS, CM, R, L, KE, KT, TF, V = range(12)
+F0 = 12
+NP = F0 + NF
+
+
+# ------------------------------------------------------------------ kernel (see models.base)
+@njit(cache=True, inline="always")
+def string_torque(P, y):
+    return P[K] * y[X] + P[CS] * (y[W2] - y[W1])
+
+
+@njit(cache=True, inline="always")
+def stuck_torque(P, tw, tT, y):
+    return P[K] * y[X] + P[CS] * y[W2]
+
+
+@njit(cache=True, inline="always")
+def static_torque(P):
+    return _static(P, F0)
+
+
+@njit(cache=True, inline="always")
+def bit_torque(P, tw, tT, mode, y):
+    if mode == STUCK:
+        return stuck_torque(P, tw, tT, y)
+    s = 1.0 if mode > 0 else -1.0
+    return s * dynamic_torque(P, F0, tw, tT, max(s * y[W1], 0.0))
+
+
+@njit(cache=True, inline="always")
+def rhs(P, tw, tT, mode, y, D, j):
+    ts = string_torque(P, y)
+    if mode == STUCK:
+        D[j, PHI] = 0.0
+        D[j, W1] = 0.0
+    else:
+        D[j, PHI] = y[W1]
+        D[j, W1] = (ts - P[C1] * y[W1] - bit_torque(P, tw, tT, mode, y)) / P[J1]
+    D[j, X] = y[W2] - y[W1]
+    D[j, W2] = (P[KT] * y[I] - P[CM] * y[W2] - ts - P[TF]) / P[JM]
+    D[j, I] = (P[V] - P[R] * y[I] - P[KE] * y[W2]) / P[L]
+
+
+@njit(cache=True)
+def outputs(P, tw, tT, mode, y, O, io):
+    O[io, 0] = bit_torque(P, tw, tT, mode, y)
+    O[io, 1] = P[KT] * y[I]
+
+
+@njit(cache=True)
+def scales(P, tw, tT, w_nom, sc):
+    k = P[K]
+    Ts = static_torque(P)
+    sx = max(Ts / k, 1e-12) if Ts > 0 else 1.0
+    w_amp = Ts / math.sqrt(k * P[J1]) if Ts > 0 else 0.0
+    sw = w_nom if w_nom > 0 else max(w_amp, 1e-9)
+    sc[PHI] = sx
+    sc[X] = sx
+    sc[W1] = sw
+    sc[W2] = sw
+    sc[I] = max(Ts / P[KT], 1e-12) if Ts > 0 else 1.0
+    return math.sqrt(P[J1] / k)
+
+
+@njit(cache=True)
+def speed_range(P, tw, tT):
+    """kT (V − ke Ω)/R = (C1 + Cm) Ω + Tf + T_dyn(Ω) on [0, V/ke]."""
+    return 0.0, P[V] / P[KE]
+
+
+@njit(cache=True)
+def speed_balance(P, tw, tT, w):
+    return (P[KT] * (P[V] - P[KE] * w) / P[R] - (P[C1] + P[CM]) * w - P[TF]
+            - dynamic_torque(P, F0, tw, tT, abs(w)))
+
+
+@njit(cache=True)
+def fill_steady(P, tw, tT, w, y):
+    y[PHI] = 0.0
+    y[W1] = w
+    y[W2] = w
+    y[X] = (math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)), w) + P[C1] * w) / P[K]
+    y[I] = (P[V] - P[KE] * w) / P[R]
+
+
+@njit(cache=True)
+def impose(P, y):
+    pass
+
+
+@njit(cache=True)
+def dynamic_states(P, idx):
+    idx[0] = X
+    idx[1] = W1
+    idx[2] = W2
+    idx[3] = I
+    return 4
+
+
+# ------------------------------------------------------------------ declaration
+SCHEMA = {
+    "rotor": {"inertia": "inertia", "damping": "rotational_damping"},
+    "string": {"stiffness": "stiffness", "damping": "rotational_damping"},
+    "motor": {"inertia": "inertia", "damping": "rotational_damping", "resistance": "resistance",
+              "inductance": "inductance", "voltage_constant": "voltage_constant",
+              "torque_constant": "torque_constant", "friction_torque": "torque", "voltage": "voltage"},
+    **COMMON,
+}
+
+
+def build(cfg) -> TestRig:
+    r = cfg.require
+    return TestRig(
+        bit_inertia=r("rotor.inertia"), top_inertia=r("motor.inertia"), stiffness=r("string.stiffness"),
+        friction=cfg.friction, resistance=r("motor.resistance"), inductance=r("motor.inductance"),
+        voltage_constant=r("motor.voltage_constant"), torque_constant=r("motor.torque_constant"),
+        voltage=r("motor.voltage"), friction_torque=cfg.get("motor.friction_torque", 0.0),
+        string_damping=cfg.get("string.damping", 0.0), bit_damping=cfg.get("rotor.damping", 0.0),
+        top_damping=cfg.get("motor.damping", 0.0),
+    )
+
+
+def pack(p: TestRig, n: int):
+    P = np.zeros((n, NP))
+    P[:, J1] = p.bit_inertia
+    P[:, JM] = p.top_inertia
+    P[:, K] = p.stiffness
+    P[:, C1] = p.bit_damping
+    P[:, CS] = p.string_damping
+    P[:, CM] = p.top_damping
+    P[:, R] = p.resistance
+    P[:, L] = p.inductance
+    P[:, KE] = p.voltage_constant
+    P[:, KT] = p.torque_constant
+    P[:, TF] = p.friction_torque
+    P[:, V] = p.voltage
+    P[:, F0:F0 + NF], tw, tT = pack_friction(p.friction, n)
+    return P, tw, tT
+
+
+def variables(p, Y, O):
+    return {"bit_angle": Y[:, PHI], "top_angle": Y[:, PHI] + Y[:, X], "twist": Y[:, X], "bit_speed": Y[:, W1],
+            "top_speed": Y[:, W2], "bit_torque": O[:, 0], "surface_torque": O[:, 1], "current": Y[:, I]}
+
+
+DATASET_VARIABLES = (
+    Variable("bit_angle", "rad", "bit angle φ1"),
+    Variable("top_angle", "rad", "top angle φ2"),
+    Variable("twist", "rad", "twist φ2 − φ1"),
+    Variable("bit_speed", "rad/s", "bit speed Ω1"),
+    Variable("top_speed", "rad/s", "top speed Ω2"),
+    Variable("bit_torque", "N*m", "friction torque on the bit"),
+    Variable("surface_torque", "N*m", "driving torque at the top"),
+    Variable("current", "A", "armature current"),
+)
+
+
+def attrs(p) -> dict:
+    return {name: float(getattr(p, name)) for name in ("stiffness", "bit_inertia", "top_inertia", "bit_damping",
+                                                          "string_damping", "top_damping")}
+
+
+MODEL = register(Model(
+    name="test_rig", kernel=sys.modules[__name__], schema=SCHEMA, build=build, pack=pack,
+    states=(Variable("rotor_angle", "rad", "rotor angle φ1"), Variable("twist", "rad", "twist φ2 − φ1"),
+            Variable("rotor_speed", "rad/s", "rotor speed Ω1"), Variable("motor_speed", "rad/s", "motor speed Ω2"),
+            Variable("current", "A", "armature current i")),
+    outputs=(Variable("bit_torque", "N*m", "brake torque on the rotor"),
+             Variable("surface_torque", "N*m", "motor torque kT·i")),
+    variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs,
+))
