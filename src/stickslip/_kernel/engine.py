@@ -73,7 +73,7 @@ NSCAN = 512  # grid of the scan for the fastest steady speed
 
 
 # ------------------------------------------------------------------ one step
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _step(P, tw, tT, mode, y, h, K, yt, ynew):
     """One DP5 step of size h from y; K[0] = f(y) on entry, K[1..6] and ynew on exit (FSAL)."""
     for i in range(NS):
@@ -96,7 +96,7 @@ def _step(P, tw, tT, mode, y, h, K, yt, ynew):
     rhs(P, tw, tT, mode, ynew, K, 6)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def _error_norm(y, ynew, K, h, rtol, sc):
     s = 0.0
     for i in range(NS):
@@ -106,21 +106,25 @@ def _error_norm(y, ynew, K, h, rtol, sc):
     return math.sqrt(s / NS)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def _dense(y, K, h, th, out):
     """State at fraction θ of the step (quartic interpolant, 4th order)."""
     t2 = th * th
     t3 = t2 * th
     t4 = t3 * th
-    for i in range(NS):
-        acc = 0.0
-        for j in range(7):
-            acc += K[j, i] * (DP[j, 0] * th + DP[j, 1] * t2 + DP[j, 2] * t3 + DP[j, 3] * t4)
-        out[i] = y[i] + h * acc
+    b0 = h * (DP[0, 0] * th + DP[0, 1] * t2 + DP[0, 2] * t3 + DP[0, 3] * t4)
+    b2 = h * (DP[2, 1] * t2 + DP[2, 2] * t3 + DP[2, 3] * t4)
+    b3 = h * (DP[3, 1] * t2 + DP[3, 2] * t3 + DP[3, 3] * t4)
+    b4 = h * (DP[4, 1] * t2 + DP[4, 2] * t3 + DP[4, 3] * t4)
+    b5 = h * (DP[5, 1] * t2 + DP[5, 2] * t3 + DP[5, 3] * t4)
+    b6 = h * (DP[6, 1] * t2 + DP[6, 2] * t3 + DP[6, 3] * t4)
+    for i in range(NS):  # (row 1 of DP is zero; only row 0 has a linear term)
+        out[i] = y[i] + (b0 * K[0, i] + b2 * K[2, i] + b3 * K[3, i] + b4 * K[4, i] + b5 * K[5, i]
+                         + b6 * K[6, i])
 
 
 # ------------------------------------------------------------------ events
-@njit(cache=True)
+@njit(cache=True, inline="always", error_model="numpy")
 def _event(kind, P, tw, tT, mode, y, K, h, th, ytmp, dtmp):
     _dense(y, K, h, th, ytmp)
     if kind == EV_ZERO:
@@ -131,7 +135,7 @@ def _event(kind, P, tw, tT, mode, y, K, h, th, ytmp, dtmp):
     return dtmp[0, BIT_SPEED]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _locate(kind, P, tw, tT, mode, y, K, h, a, ga, b, gb, ytmp, dtmp):
     """Illinois (modified regula falsi) root of an event function on θ ∈ [a, b]; returns θ."""
     side = 0
@@ -156,7 +160,7 @@ def _locate(kind, P, tw, tT, mode, y, K, h, a, ga, b, gb, ytmp, dtmp):
     return c
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp):
     """Fraction θ ≤ 1 of the step at which the mode's switching function crosses zero, or 2.
 
@@ -183,7 +187,7 @@ def _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp):
     return 2.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _new_mode(P, tw, tT, mode, y, Ts):
     """Mode after a switching event at state y (the bit speed is set to zero at a stop)."""
     if mode == STUCK:
@@ -195,7 +199,7 @@ def _new_mode(P, tw, tT, mode, y, Ts):
     return 1 if tq > 0.0 else -1
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def initial_mode(P, tw, tT, y):
     """Mode of a state: the sign of the bit speed, or at zero stuck if the static limit holds."""
     if y[BIT_SPEED] > 0.0:
@@ -209,7 +213,7 @@ def initial_mode(P, tw, tT, y):
 
 
 # ------------------------------------------------------------------ equilibria and their stability
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _jacobian(P, tw, tT, mode, y, sc, idx, n, J, F):
     """Central-difference Jacobian of the slip-mode right-hand side over the dynamic states."""
     yp = y.copy()
@@ -227,7 +231,7 @@ def _jacobian(P, tw, tT, mode, y, sc, idx, n, J, F):
             J[r, c] = (F[0, idx[r]] - F[1, idx[r]]) / (2.0 * d)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _solve_in_place(A, b, n):
     """Solve A x = b by Gaussian elimination with partial pivoting; x overwrites b.
     Returns False if A is singular to working precision (A is destroyed)."""
@@ -261,7 +265,7 @@ def _solve_in_place(A, b, n):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def jacobian_eigenvalues(P, tw, tT, mode, y, sc):
     """Eigenvalues (1/s) of the slip-mode Jacobian at y over the dynamic states (linear stability)."""
     idx = np.empty(NS, dtype=np.int64)
@@ -272,7 +276,42 @@ def jacobian_eigenvalues(P, tw, tT, mode, y, sc):
     return np.linalg.eigvals(J.astype(np.complex128))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def _newton(P, tw, tT, mode, y, sc, tau, idx, n):
+    """Newton solve of f(y) = 0 over the states ``idx[:n]`` in ``mode``; returns (ok, yeq, J)."""
+    J = np.empty((n, n))
+    F = np.empty((2, NS))
+    f = np.empty(n)
+    yeq = y.copy()
+    for _ in range(30):
+        rhs(P, tw, tT, mode, yeq, F, 0)
+        small = True
+        for r in range(n):
+            f[r] = F[0, idx[r]]
+            if not math.isfinite(f[r]):
+                return False, yeq, J
+            if abs(f[r]) * tau > 1e-13 * sc[idx[r]]:
+                small = False
+        if small:
+            _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
+            return True, yeq, J
+        _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
+        if not _solve_in_place(J, f, n):
+            return False, yeq, J  # singular: no isolated equilibrium (e.g. free rotation)
+        for r in range(n):
+            yeq[idx[r]] -= f[r]
+    return False, yeq, J
+
+
+@njit(cache=True, error_model="numpy")
+def _hurwitz(J):
+    for v in np.linalg.eigvals(J.astype(np.complex128)):
+        if not v.real < 0.0:
+            return False
+    return True
+
+
+@njit(cache=True, error_model="numpy")
 def steady_equilibrium(P, tw, tT, mode, y, sc, tau):
     """Newton solve of f(y) = 0 in slip ``mode`` from a nearby state; stability of the solution.
 
@@ -281,40 +320,89 @@ def steady_equilibrium(P, tw, tT, mode, y, sc, tau):
     """
     idx = np.empty(NS, dtype=np.int64)
     n = dynamic_states(P, idx)
-    J = np.empty((n, n))
-    F = np.empty((2, NS))
-    f = np.empty(n)
-    yeq = y.copy()
-    ok = False
-    for _ in range(30):
-        rhs(P, tw, tT, mode, yeq, F, 0)
-        small = True
-        for r in range(n):
-            f[r] = F[0, idx[r]]
-            if not math.isfinite(f[r]):
-                return False, False, yeq
-            if abs(f[r]) * tau > 1e-13 * sc[idx[r]]:
-                small = False
-        if small:
-            ok = True
-            break
-        _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
-        if not _solve_in_place(J, f, n):
-            return False, False, yeq  # singular: no isolated equilibrium (e.g. free rotation)
-        for r in range(n):
-            yeq[idx[r]] -= f[r]
+    ok, yeq, J = _newton(P, tw, tT, mode, y, sc, tau, idx, n)
     s = 1.0 if mode > 0 else -1.0
     if not ok or s * yeq[BIT_SPEED] <= 0.0:
         return False, False, yeq
-    _jacobian(P, tw, tT, mode, yeq, sc, idx, n, J, F)
-    ev = np.linalg.eigvals(J.astype(np.complex128))
-    for v in ev:
-        if v.real >= 0.0:
-            return True, False, yeq
-    return True, True, yeq
+    return True, _hurwitz(J), yeq
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def _lyapunov(A, n):
+    """X solving Aᵀ X + X A = −I (Kronecker form; n small), or an empty array if singular."""
+    m = n * n
+    M = np.zeros((m, m))
+    b = np.zeros(m)
+    for i in range(n):
+        for j in range(n):
+            r = i * n + j
+            for k in range(n):
+                M[r, k * n + j] += A[k, i]
+                M[r, i * n + k] += A[k, j]
+            if i == j:
+                b[r] = -1.0
+    if not _solve_in_place(M, b, m):
+        return np.empty((0, 0))
+    X = np.empty((n, n))
+    for i in range(n):
+        for j in range(n):
+            X[i, j] = 0.5 * (b[i * n + j] + b[j * n + i])
+    return X
+
+
+@njit(cache=True, error_model="numpy")
+def stuck_for_good(P, tw, tT, y, sc, tau):
+    """1 if a stuck bit provably never breaks away from state y; 0 if not (yet); −1 if it never
+    can be at these parameters (no stable stuck equilibrium below the static limit).
+
+    While stuck the model is linear in the other states (the friction only holds the bit). If that
+    system is stable, with equilibrium y*, the quadratic form V(e) = eᵀXe of the Lyapunov solution
+    (AᵀX + XA = −I) never grows along e = y − y*, so the torque the bit must hold stays within
+    T(y*) ± √(V(e0) · cᵀX⁻¹c) (c its gradient). Below the static limit, the bit is stuck for good.
+    """
+    idx = np.empty(NS, dtype=np.int64)
+    nd = dynamic_states(P, idx)
+    n = 0
+    for r in range(nd):
+        if idx[r] != BIT_SPEED:
+            idx[n] = idx[r]
+            n += 1
+    if n == 0:
+        return 1 if abs(stuck_torque(P, tw, tT, y)) <= static_torque(P) else -1
+    if n > 8:
+        return -1
+    ok, yeq, A = _newton(P, tw, tT, STUCK, y, sc, tau, idx, n)
+    Ts = static_torque(P)
+    t0 = stuck_torque(P, tw, tT, yeq)
+    if not ok or not abs(t0) < Ts or not _hurwitz(A):
+        return -1
+    X = _lyapunov(A, n)
+    if X.shape[0] != n:
+        return -1
+    e = np.empty(n)
+    c = np.empty(n)
+    yp = yeq.copy()
+    for r in range(n):
+        e[r] = y[idx[r]] - yeq[idx[r]]
+        d = max(abs(yeq[idx[r]]), sc[idx[r]])
+        yp[:] = yeq
+        yp[idx[r]] += d
+        c[r] = (stuck_torque(P, tw, tT, yp) - t0) / d  # exact: the torque is linear in the state
+    V = 0.0
+    for i in range(n):
+        for j in range(n):
+            V += e[i] * X[i, j] * e[j]
+    z = c.copy()
+    Xc = X.copy()
+    if not _solve_in_place(Xc, z, n):
+        return -1
+    q = 0.0
+    for i in range(n):
+        q += c[i] * z[i]
+    return 1 if abs(t0) + math.sqrt(max(V * q, 0.0)) <= Ts * (1.0 - 1e-9) else 0
+
+
+@njit(cache=True, error_model="numpy")
 def steady_speed(P, tw, tT, nscan):
     """The fastest root of the model's steady speed balance (rad/s), NaN if there is none.
 
@@ -352,7 +440,7 @@ def steady_speed(P, tw, tT, nscan):
     return np.nan
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def steady_rotation(P, tw, tT, y):
     """State of steady rotation at the operating point into y; returns False if none exists."""
     w = steady_speed(P, tw, tT, 4 * NSCAN)
@@ -362,15 +450,15 @@ def steady_rotation(P, tw, tT, y):
     return True
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def point_scales(P, tw, tT, sc):
     """Per-state scales into sc (rtol floor, periodicity and stationarity tests); returns τ (s)."""
-    w = steady_speed(P, tw, tT, NSCAN)
+    w = steady_speed(P, tw, tT, NSCAN // 8)
     return scales(P, tw, tT, abs(w) if math.isfinite(w) else 0.0, sc)
 
 
 # ------------------------------------------------------------------ output and summaries
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _record(P, tw, tT, mode, st, io, out_y, out_o, out_mode):
     for i in range(NS):
         out_y[io, i] = st[i]
@@ -378,7 +466,7 @@ def _record(P, tw, tT, mode, st, io, out_y, out_o, out_mode):
     out_mode[io] = mode
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _set_steady(res, w, t_from, regime):
     """Summary of a steady state: constant bit speed w (rad/s), from time t_from (s)."""
     res[R_REGIME] = regime
@@ -390,7 +478,7 @@ def _set_steady(res, w, t_from, regime):
     res[R_TSTEADY] = t_from
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, cycles, res):
     """Metrics over the last ``m`` returns to the section, which span ``cycles`` cycles.
 
@@ -418,7 +506,7 @@ def _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, cycles, res):
     res[R_REGIME] = RG_STICK_SLIP if (stick > 0.0 or mn <= 0.0) else RG_OSCILLATING
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _classify_cycle(P, tw, tT, mode, ysec, sc, tau, sstol, res):
     """The one classification of a recognised cycle (single runs and sweeps alike).
 
@@ -436,7 +524,7 @@ def _classify_cycle(P, tw, tT, mode, ysec, sc, tau, sstol, res):
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _decays_to_rest(sec_y, sec_aux, nsec):
     """True if the last four peak-to-trough amplitudes of Ω1 shrink geometrically towards zero.
 
@@ -467,11 +555,11 @@ def _decays_to_rest(sec_y, sec_aux, nsec):
     return abs(a_inf) <= 0.01 * a[3]
 
 
-@njit(cache=True)
-def _repeat_lag(sec_y, nsec, sc, sstol):
-    """Smallest lag m (returns to the section) after which the section state repeats, or 0."""
+@njit(cache=True, error_model="numpy")
+def _repeat_lag(sec_y, nsec, sc, sstol, maxlag):
+    """Smallest lag m ≤ maxlag (returns to the section) after which the section state repeats, or 0."""
     cur = (nsec - 1) % NB
-    for m in range(1, min(nsec - 1, MAXLAG) + 1):
+    for m in range(1, min(maxlag, MAXLAG) + 1):
         prv = (nsec - 1 - m) % NB
         same = True
         for i in range(NS):
@@ -483,7 +571,103 @@ def _repeat_lag(sec_y, nsec, sc, sstol):
     return 0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
+def _extrapolate(sec_y, sec_aux, nsec, sc, sstol, out):  # noqa: C901
+    """Aitken's Δ² limit of the last section states, along their common direction.
+
+    The section states x_k of a run converging to a limit cycle approach its fixed point
+    geometrically, x_k − x* ≈ λ^k v, along the slowest direction of the return map (a stick phase
+    collapses the others). Only in that asymptotic regime is the limit extrapolated: the last three
+    differences must be parallel (to 2 %), with one ratio λ (to 2 %), |λ| ≤ 0.95, the same number of
+    breakaways in each cycle, and the remaining distance below 1 % of the scales. Then
+    ``out`` = x_k + λ/(1 − λ)(x_k − x_{k−1}) and True is returned. This is only a new starting
+    point: a cycle is reported only once a computed return from it repeats it. Returns λ (0 if
+    the run is not in that regime).
+    """
+    r = np.empty(4, dtype=np.int64)
+    for q in range(4):
+        r[q] = (nsec - 4 + q) % NB
+    nb = sec_aux[r[1], 2] - sec_aux[r[0], 2]
+    for q in range(1, 3):
+        if sec_aux[r[q + 1], 2] - sec_aux[r[q], 2] != nb:
+            return 0.0
+    dot = np.zeros((3, 3))
+    big = 0.0
+    for i in range(NS):
+        if i == BIT_ANGLE:
+            continue
+        d0 = (sec_y[r[1], i] - sec_y[r[0], i]) / sc[i]
+        d1 = (sec_y[r[2], i] - sec_y[r[1], i]) / sc[i]
+        d2 = (sec_y[r[3], i] - sec_y[r[2], i]) / sc[i]
+        dot[0, 0] += d0 * d0
+        dot[1, 0] += d1 * d0
+        dot[1, 1] += d1 * d1
+        dot[2, 1] += d2 * d1
+        dot[2, 2] += d2 * d2
+        big = max(big, abs(d2))
+    if dot[0, 0] == 0.0 or dot[1, 1] == 0.0 or big <= sstol:
+        return 0.0
+    lam1 = dot[1, 0] / dot[0, 0]
+    lam = dot[2, 1] / dot[1, 1]
+    if not (-0.95 <= lam <= 0.95) or lam == 0.0 or abs(lam - lam1) > 0.02 * abs(lam):
+        return 0.0
+    for q in range(2):  # |Δ_{q+1} − λ Δ_q|² small against |Δ_{q+1}|²
+        res = dot[q + 1, q + 1] - 2.0 * lam * dot[q + 1, q] + lam * lam * dot[q, q]
+        if res > 4e-4 * dot[q + 1, q + 1]:
+            return 0.0
+    if abs(lam / (1.0 - lam)) * big > 1e-2:
+        return 0.0
+    _jump(sec_y, r[3], r[2], lam, out)
+    return lam
+
+
+@njit(cache=True, error_model="numpy")
+def _jump(sec_y, c, b, lam, out):
+    """The fixed point of a return map of slope λ along x_c − x_b: x_c + λ/(1 − λ)(x_c − x_b)."""
+    g = lam / (1.0 - lam)
+    for i in range(NS):
+        out[i] = sec_y[c, i] + (0.0 if i == BIT_ANGLE else g * (sec_y[c, i] - sec_y[b, i]))
+
+
+@njit(cache=True, error_model="numpy")
+def _distance(sec_y, c, b, sc):
+    """Largest scaled difference between two section states (bit angle excluded)."""
+    d = 0.0
+    for i in range(NS):
+        if i != BIT_ANGLE:
+            d = max(d, abs(sec_y[c, i] - sec_y[b, i]) / sc[i])
+    return d
+
+
+@njit(cache=True, error_model="numpy")
+def _near_equilibrium(P, tw, tT, mode, y, sc, tau, yeq):
+    """0 if y lies within 1e-3 of the scales of a linearly stable equilibrium that still slips
+    (written into yeq): deep in its linear region, where the trajectory converges to it. Otherwise
+    the time (s) to wait before looking again: the decay time to that distance predicted by the
+    slowest eigenvalue, or a quarter of the settling time when there is no stable equilibrium."""
+    idx = np.empty(NS, dtype=np.int64)
+    n = dynamic_states(P, idx)
+    ok, ye, J = _newton(P, tw, tT, mode, y, sc, tau, idx, n)
+    s = 1.0 if mode > 0 else -1.0
+    if not ok or s * ye[BIT_SPEED] <= 0.0:
+        return math.pi * tau
+    slow = -np.inf
+    for v in np.linalg.eigvals(J.astype(np.complex128)):
+        slow = max(slow, v.real)
+    if not slow < 0.0:
+        return math.pi * tau
+    dev = 0.0
+    for i in range(NS):
+        if i != BIT_ANGLE:
+            dev = max(dev, abs(y[i] - ye[i]) / sc[i])
+    if dev <= 1e-3:
+        yeq[:] = ye
+        yeq[BIT_ANGLE] = y[BIT_ANGLE]
+        return 0.0
+    return max(0.9 * math.log(dev / 1e-3) / -slow, tau)
+
+
+@njit(cache=True, error_model="numpy")
 def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, y, dy, t, res):
     """Best estimate over the last returns to the section when no steady state was recognised.
 
@@ -508,7 +692,7 @@ def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, 
 
 
 # ------------------------------------------------------------------ the integrator
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def integrate(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res):
     """Integrate one run from ``y0`` at t = 0 to ``G[G_TEND]`` (or to its steady state, if G[G_STOP]).
 
@@ -553,7 +737,7 @@ def integrate(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res):
     _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
     rtol = G[G_RTOL]
     t_end = G[G_TEND]
@@ -595,6 +779,14 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
     t = 0.0
     h = min(1e-3 * tau, t_end) if t_end > 0.0 else 0.0
     nsteps = 0
+    sec_base = 0  # first section row a repeat may be compared with (the last extrapolation's)
+    njump = 0
+    lam_j = 0.0  # slope of the return map along the approach (fitted at the first extrapolation)
+    jdist = np.inf  # distance between the section states that gave the last extrapolation
+    eq_next = 0.0  # next time to look for a nearby stable equilibrium (stop mode)
+    stuck_next = 0.0  # next time to try to prove the bit stuck for good
+    stuck_wait = tau
+    ystar = np.empty(NS)
 
     while t < t_end:
         if nsteps >= maxsteps:
@@ -635,7 +827,9 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 if a0 < 0.0:  # minimum (a value within rounding of zero is the zero it touches)
                     wmin = ytmp[BIT_SPEED] if abs(ytmp[BIT_SPEED]) > 1e-12 * sc[BIT_SPEED] else 0.0
                     run_min = min(run_min, wmin)
-                else:  # maximum: a return to the Poincaré section
+                elif run_min < np.inf:  # maximum: a return to the Poincaré section
+                    # (a maximum with no minimum or stop since the last is the same hump, e.g. just
+                    # after a restart at an extrapolated section point: not a return)
                     row = nsec % NB
                     sec_t[row] = t + th_x * hh
                     sec_y[row, :] = ytmp
@@ -645,7 +839,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                     run_min = np.inf
                     nsec += 1
                     decayed = False
-                    if nsec >= 4 and _decays_to_rest(sec_y, sec_aux, nsec):
+                    if nsec - sec_base >= 4 and _decays_to_rest(sec_y, sec_aux, nsec):
                         # a geometric decay towards steady rotation: solve for that equilibrium
                         ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, ytmp, sc, tau)
                         if ok and stable:
@@ -659,8 +853,8 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                                 y[:] = yeq
                                 y[BIT_ANGLE] = phi
                                 break
-                    if nsec >= 2 and not decayed and not (converged and res[R_REGIME] == RG_STEADY):
-                        m = _repeat_lag(sec_y, nsec, sc, sstol)
+                    if nsec - sec_base >= 2 and not decayed and not (converged and res[R_REGIME] == RG_STEADY):
+                        m = _repeat_lag(sec_y, nsec, sc, sstol, nsec - 1 - sec_base)
                         if m > 0:
                             _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, 1, res)
                             if _classify_cycle(P, tw, tT, mode, ytmp, sc, tau, sstol, res):
@@ -676,6 +870,35 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                             t = t + th_x * hh
                             y[:] = ytmp
                             break
+                        jumped = False
+                        if stop and not converged and njump < 8:
+                            if njump > 0 and nsec - sec_base == 2:
+                                # one return from the last start: a Newton step on the return map
+                                # along the fitted slope, while it makes progress
+                                d = _distance(sec_y, (nsec - 1) % NB, sec_base % NB, sc)
+                                if d < 0.5 * jdist:
+                                    _jump(sec_y, (nsec - 1) % NB, sec_base % NB, lam_j, ystar)
+                                    jdist = d
+                                    jumped = True
+                            elif nsec - sec_base >= 4:
+                                lam = _extrapolate(sec_y, sec_aux, nsec, sc, sstol, ystar)
+                                if lam != 0.0:
+                                    lam_j = lam
+                                    jdist = _distance(sec_y, (nsec - 1) % NB, (nsec - 2) % NB, sc)
+                                    jumped = True
+                        if jumped and (1.0 if mode > 0 else -1.0) * ystar[BIT_SPEED] > 0.0:
+                            # restart from the extrapolated fixed point of the return map, itself a
+                            # section point: the cycle is accepted only if a return from it repeats it
+                            t = t + th_x * hh
+                            y[:] = ystar
+                            sec_y[(nsec - 1) % NB, :] = ystar
+                            sec_base = nsec - 1
+                            njump += 1
+                            rhs(P, tw, tT, mode, y, K, 0)
+                            stat_since = -1.0
+                            stat_checked = False
+                            h = hh
+                            continue
 
         # ---- dense output up to the event or the step end
         th_lim = th_ev if th_ev <= 1.0 else 1.0
@@ -715,6 +938,32 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
         else:
             h = hh * min(10.0, max(0.2, 0.9 * err ** -0.2))
 
+        # ---- stuck for good, proven on the (linear) stuck dynamics
+        if mode == STUCK and t >= stuck_next and not converged:
+            proof = stuck_for_good(P, tw, tT, y, sc, tau)
+            if proof > 0:
+                _set_steady(res, 0.0, t, RG_STUCK)
+                converged = True
+                status = ST_CONVERGED
+                if stop:
+                    break
+            stuck_next = np.inf if proof < 0 else t + stuck_wait
+            stuck_wait *= 2.0
+        # ---- near a stable equilibrium (stop mode): go there, then verify it is stationary
+        if stop and mode != STUCK and t >= eq_next:
+            quasi = True
+            for i in range(NS):
+                if i != BIT_ANGLE and abs(K[0, i]) * tau > 1e-2 * sc[i]:
+                    quasi = False
+                    break
+            if quasi:
+                wait = _near_equilibrium(P, tw, tT, mode, y, sc, tau, ystar)
+                if wait == 0.0:
+                    y[:] = ystar
+                    rhs(P, tw, tT, mode, y, K, 0)
+                    eq_next = np.inf
+                else:
+                    eq_next = t + wait
         # ---- stationarity: equilibrium in slip, or stuck for good
         still = True
         for i in range(NS):
@@ -762,7 +1011,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
 
 
 # ------------------------------------------------------------------ batch entry points
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def run_batch(Pm, tw, tT, Y0, M0, Gm, R):
     """Independent runs in parallel: point i from its initial state (Y0[i] / M0[i], or as
     ``Gm[i, G_INIT]`` says) up to ``Gm[i, G_TEND]`` (or its steady state); summaries in R[i]."""
@@ -773,7 +1022,7 @@ def run_batch(Pm, tw, tT, Y0, M0, Gm, R):
         integrate(Pm[i], tw, tT, Y0[i], M0[i], Gm[i], e1, e2, e3, e1, R[i])
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def continuation_start(P, state, mode, y0):
     """The continuation rule: a point starts from its predecessor's final ``state`` and ``mode``.
 
@@ -788,7 +1037,7 @@ def continuation_start(P, state, mode, y0):
     return AUTO if mode == STUCK else mode
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def run_chains(Pm, tw, tT, Y0, M0, Gm, R):
     """Continuation: chains c in parallel; along a chain, point j starts from point j−1's final state.
 
@@ -811,7 +1060,7 @@ def run_chains(Pm, tw, tT, Y0, M0, Gm, R):
             integrate(Pm[c, j], tw, tT, y0, m0, g, e1, e2, e3, e1, R[c, j])
 
 
-@njit(parallel=True, cache=True)
+@njit(parallel=True, cache=True, error_model="numpy")
 def steady_batch(Pm, tw, tT, Y, ok):
     """Steady rotation of each point (Y[i], ok[i]), stable or not, in parallel."""
     for i in prange(Pm.shape[0]):

@@ -36,7 +36,7 @@ F_GAMMA = 6  # Pavone decay (s/rad)
 NF = 7
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def dynamic_torque(P, o, tw, tT, speed):
     """Sliding friction torque magnitude (N·m) at speed magnitude ``speed`` (rad/s)."""
     law = int(P[o + F_LAW])
@@ -46,16 +46,35 @@ def dynamic_torque(P, o, tw, tT, speed):
         mus = P[o + F_MUS]
         muc = P[o + F_MUC]
         return P[o + F_WR] * (muc + (mus - muc) * math.exp(-P[o + F_GAMMA] * speed))
-    return np.interp(speed, tw, tT)
+    return _interp(speed, tw, tT)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
+def _interp(x, xp, fp):
+    """Linear interpolation in an ascending table, constant beyond its ends (as ``np.interp``)."""
+    n = xp.shape[0]
+    if x <= xp[0]:
+        return fp[0]
+    if x >= xp[n - 1]:
+        return fp[n - 1]
+    lo = 0
+    hi = n - 1
+    while hi - lo > 1:
+        mid = (lo + hi) // 2
+        if xp[mid] <= x:
+            lo = mid
+        else:
+            hi = mid
+    return fp[lo] + (fp[hi] - fp[lo]) * (x - xp[lo]) / (xp[hi] - xp[lo])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def static_torque(P, o):
     """Static friction limit (N·m): the largest torque a stuck contact holds."""
     return P[o + F_TS]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def dynamic_torque_array(P, o, tw, tT, speeds):
     """:func:`dynamic_torque` over an array of speed magnitudes (rad/s)."""
     out = np.empty(speeds.shape[0])

@@ -44,24 +44,24 @@ TOP_MODES = {"torque": TOP_TORQUE, "speed": TOP_SPEED, "pi": TOP_PI}
 
 
 # ------------------------------------------------------------------ kernel (see models.base)
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def string_torque(P, y):
     """Torque the string transmits to the bit (N·m): ``k (φ2 − φ1) + Cs (Ω2 − Ω1)``."""
     return P[K] * y[X] + P[CS] * (y[W2] - y[W1])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def stuck_torque(P, tw, tT, y):
     """Torque a stuck bit (Ω1 = 0) must hold (N·m)."""
     return P[K] * y[X] + P[CS] * y[W2]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def static_torque(P):
     return _static(P, F0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def top_torque(P, y):
     """Driving torque at the top (N·m): STOR, the PI output, or the speed-mode reaction."""
     top = int(P[TOP])
@@ -72,7 +72,7 @@ def top_torque(P, y):
     return P[C2] * y[W2] + string_torque(P, y)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
     """Friction torque on the bit (N·m) in ``mode`` (stuck: it balances the string)."""
     if mode == STUCK:
@@ -81,7 +81,7 @@ def bit_torque(P, tw, tT, mode, y):
     return s * dynamic_torque(P, F0, tw, tT, max(s * y[W1], 0.0))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def rhs(P, tw, tT, mode, y, D, j):
     ts = string_torque(P, y)
     if mode == STUCK:
@@ -100,13 +100,13 @@ def rhs(P, tw, tT, mode, y, D, j):
     D[j, E] = P[W] - y[W2] if top == TOP_PI else 0.0
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def outputs(P, tw, tT, mode, y, O, io):
     O[io, 0] = bit_torque(P, tw, tT, mode, y)
     O[io, 1] = top_torque(P, y)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def scales(P, tw, tT, w_nom, sc):
     k = P[K]
     Ts = static_torque(P)
@@ -121,7 +121,7 @@ def scales(P, tw, tT, w_nom, sc):
     return math.sqrt(P[J1] / k)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def speed_range(P, tw, tT):
     """Speed and PI modes impose the speed; torque mode: STOR = (C1 + C2) Ω + T_dyn(Ω) on
     [0, |STOR| / (C1 + C2)]."""
@@ -130,12 +130,12 @@ def speed_range(P, tw, tT):
     return 0.0, abs(P[T2]) / max(P[C1] + P[C2], 1e-300)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def speed_balance(P, tw, tT, w):
     return P[T2] - (P[C1] + P[C2]) * w - dynamic_torque(P, F0, tw, tT, abs(w))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fill_steady(P, tw, tT, w, y):
     for i in range(NS):
         y[i] = 0.0
@@ -147,13 +147,13 @@ def fill_steady(P, tw, tT, w, y):
         y[E] = (P[C2] * w + P[K] * y[X]) / P[KI]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def impose(P, y):
     if int(P[TOP]) == TOP_SPEED:
         y[W2] = P[W]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def dynamic_states(P, idx):
     top = int(P[TOP])
     idx[0] = X

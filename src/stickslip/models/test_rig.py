@@ -36,22 +36,22 @@ NP = F0 + NF
 
 
 # ------------------------------------------------------------------ kernel (see models.base)
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def string_torque(P, y):
     return P[K] * y[X] + P[CS] * (y[W2] - y[W1])
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def stuck_torque(P, tw, tT, y):
     return P[K] * y[X] + P[CS] * y[W2]
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def static_torque(P):
     return _static(P, F0)
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
     if mode == STUCK:
         return stuck_torque(P, tw, tT, y)
@@ -59,7 +59,7 @@ def bit_torque(P, tw, tT, mode, y):
     return s * dynamic_torque(P, F0, tw, tT, max(s * y[W1], 0.0))
 
 
-@njit(cache=True, inline="always")
+@njit(cache=True, inline="always", error_model="numpy")
 def rhs(P, tw, tT, mode, y, D, j):
     ts = string_torque(P, y)
     if mode == STUCK:
@@ -73,13 +73,13 @@ def rhs(P, tw, tT, mode, y, D, j):
     D[j, I] = (P[V] - P[R] * y[I] - P[KE] * y[W2]) / P[L]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def outputs(P, tw, tT, mode, y, O, io):
     O[io, 0] = bit_torque(P, tw, tT, mode, y)
     O[io, 1] = P[KT] * y[I]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def scales(P, tw, tT, w_nom, sc):
     k = P[K]
     Ts = static_torque(P)
@@ -94,19 +94,19 @@ def scales(P, tw, tT, w_nom, sc):
     return math.sqrt(P[J1] / k)
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def speed_range(P, tw, tT):
     """kT (V − ke Ω)/R = (C1 + Cm) Ω + Tf + T_dyn(Ω) on [0, V/ke]."""
     return 0.0, P[V] / P[KE]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def speed_balance(P, tw, tT, w):
     return (P[KT] * (P[V] - P[KE] * w) / P[R] - (P[C1] + P[CM]) * w - P[TF]
             - dynamic_torque(P, F0, tw, tT, abs(w)))
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def fill_steady(P, tw, tT, w, y):
     y[PHI] = 0.0
     y[W1] = w
@@ -115,12 +115,12 @@ def fill_steady(P, tw, tT, w, y):
     y[I] = (P[V] - P[KE] * w) / P[R]
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def impose(P, y):
     pass
 
 
-@njit(cache=True)
+@njit(cache=True, error_model="numpy")
 def dynamic_states(P, idx):
     idx[0] = X
     idx[1] = W1
