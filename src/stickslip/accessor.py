@@ -1,8 +1,9 @@
 """``ds.stickslip``: every result dataset knows how to plot and save itself.
 
 Registered on :class:`xarray.Dataset` when :mod:`stickslip` is imported. The kind of a dataset is
-read from what it holds (a run, a sweep, a sensitivity analysis, a measurement), and ``plot``
-hands off to the matching function of :mod:`stickslip.plotting`.
+its explicit ``stickslip_kind`` attribute (set by the function that made it, written and checked
+by :mod:`stickslip.io`), never guessed from its title or contents, and ``plot`` hands off to the
+matching function of :mod:`stickslip.plotting`.
 """
 
 from __future__ import annotations
@@ -22,19 +23,12 @@ class StickSlipAccessor:
     @property
     def kind(self) -> str:
         """``"run"``, ``"measurement"``, ``"bifurcation"``, ``"map"``, ``"experimental bifurcation"``,
-        ``"numerical bifurcation"`` or ``"sensitivity"``."""
-        a = self._ds.attrs
-        if "title" in a and str(a["title"]).startswith("stickslip "):
-            return "map" if " x " in a["title"] else "bifurcation"
-        if a.get("kind") in ("experimental bifurcation", "numerical bifurcation"):
-            return a["kind"]
-        if "method" in a and "param" in self._ds.dims:
-            return "sensitivity"
-        if "steady_regime" in a:
-            return "run"
-        if "format" in a and "time" in self._ds.dims:
-            return "measurement"
-        raise ValueError("not a stickslip result dataset (no kind recognised from its attributes)")
+        ``"numerical bifurcation"`` or ``"sensitivity"``: the dataset's ``stickslip_kind``
+        attribute, checked against its ``stickslip_schema`` (:func:`stickslip.io.result_kind`).
+        Raises :class:`~stickslip.errors.DataError` for a dataset that is not a stickslip result."""
+        from .io import result_kind
+
+        return result_kind(self._ds)
 
     def plot(self, path=None, **kw):
         """Draw the dataset's standard figure; with ``path``, also save it (PNG). Returns the figure
@@ -56,7 +50,9 @@ class StickSlipAccessor:
             "numerical bifurcation": experiment.plot_bifurcation_comparison,
         }[kind](ds, **kw)
         if path is not None:
-            experiment.save_figure(fig, path)
+            from .io import save_figure
+
+            save_figure(fig, path)
         return fig
 
     def save(self, path):

@@ -1,26 +1,108 @@
-"""Saving and loading result datasets (netCDF, explicit schema)."""
+"""Saving and loading result datasets (netCDF, explicit schema), and atomic file writes.
+
+Every result dataset carries two attributes: ``stickslip_kind`` (one of :data:`KINDS`: what it
+is, which the ``ds.stickslip`` accessor dispatches on) and ``stickslip_schema`` (the layout
+version, :data:`SCHEMA_VERSION`). Producers set them with :func:`tag`; :func:`save_dataset`
+writes them and refuses an untagged dataset; :func:`load_dataset` checks them and refuses a file
+that is not a stickslip result or was written by a newer schema. Every write goes to a temporary
+file in the same folder first and is renamed into place, so an existing file is either replaced
+whole or left as it was, and no temporary file is left behind on failure.
+"""
 
 from __future__ import annotations
 
 import os
+import tempfile
 from pathlib import Path
 
-__all__ = ["save_dataset", "load_dataset"]
+from .errors import DataError
+
+__all__ = ["KINDS", "SCHEMA_VERSION", "tag", "result_kind", "save_dataset", "load_dataset", "atomic_write",
+           "save_figure", "write_text"]
+
+#: the result kinds: run, measurement, sweeps, experiment comparisons, sensitivity analyses
+KINDS = ("run", "measurement", "bifurcation", "map", "experimental bifurcation", "numerical bifurcation",
+         "sensitivity")
+#: version of the result datasets' layout (variables, attributes)
+SCHEMA_VERSION = 1
 
 
-def save_dataset(ds, path) -> Path:
-    """Write a dataset to netCDF atomically (a temporary file renamed into place)."""
+def tag(ds, kind: str):
+    """Mark ``ds`` (in place, and return it) as a stickslip result of ``kind``."""
+    if kind not in KINDS:
+        raise ValueError(f"unknown result kind {kind!r}; one of {', '.join(KINDS)}")
+    ds.attrs["stickslip_kind"] = kind
+    ds.attrs["stickslip_schema"] = SCHEMA_VERSION
+    return ds
+
+
+def result_kind(ds, source: str = "dataset") -> str:
+    """The checked ``stickslip_kind`` of a dataset; :class:`DataError` if it has none, an unknown
+    one, or a newer schema than this version reads."""
+    a = ds.attrs
+    kind = a.get("stickslip_kind")
+    if kind is None:
+        raise DataError(source, "not a stickslip result (no stickslip_kind attribute)")
+    if str(kind) not in KINDS:
+        raise DataError(source, f"unknown stickslip_kind {kind!r} (known: {', '.join(KINDS)})")
+    try:
+        schema = int(a.get("stickslip_schema"))
+    except (TypeError, ValueError):
+        raise DataError(source, f"no valid stickslip_schema attribute (got {a.get('stickslip_schema')!r})") from None
+    if schema > SCHEMA_VERSION:
+        raise DataError(source, f"written with result schema {schema}, newer than this stickslip reads "
+                                f"({SCHEMA_VERSION}): upgrade stickslip")
+    return str(kind)
+
+
+def atomic_write(path, write) -> Path:
+    """Call ``write(tmp_path)`` on a temporary file next to ``path``, then rename it into place
+    (``os.replace``: an existing file is replaced whole). The temporary file is removed on failure."""
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(path.name + ".partial")
-    ds.to_netcdf(tmp)
-    os.replace(tmp, path)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".partial", dir=path.parent)
+    os.close(fd)
+    try:
+        write(tmp)
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
     return path
 
 
+def write_text(path, text: str) -> Path:
+    """Write a text file atomically."""
+    return atomic_write(path, lambda tmp: Path(tmp).write_text(text, encoding="utf-8"))
+
+
+def save_figure(fig, path, dpi=120) -> Path:
+    """Save a Matplotlib figure atomically, in the format of its extension (default PNG)."""
+    path = Path(path)
+    fmt = path.suffix.lower().lstrip(".") or "png"
+    return atomic_write(path, lambda tmp: fig.savefig(tmp, dpi=dpi, format=fmt))
+
+
+def save_dataset(ds, path) -> Path:
+    """Write a result dataset to netCDF atomically (a temporary file renamed into place)."""
+    result_kind(ds)
+    return atomic_write(path, lambda tmp: ds.to_netcdf(tmp))
+
+
 def load_dataset(path):
-    """Read a dataset written by :func:`save_dataset` (fully loaded, file closed)."""
+    """Read a dataset written by :func:`save_dataset` (fully loaded, file closed, kind checked).
+
+    Raises :class:`~stickslip.errors.DataError` for a missing or unreadable file, or one that is
+    not a stickslip result."""
     import xarray as xr
 
-    with xr.open_dataset(path) as ds:
-        return ds.load()
+    path = Path(path)
+    if not path.is_file():
+        raise DataError("file", f"no such file: {path}")
+    try:
+        with xr.open_dataset(path) as ds:
+            ds = ds.load()
+    except Exception as exc:  # noqa: BLE001 - netCDF4/HDF5/scipy errors of a damaged file vary
+        raise DataError("file", f"cannot read {path.name} as netCDF ({type(exc).__name__}: {str(exc)[:100]})") from None
+    result_kind(ds, path.name)
+    return ds

@@ -128,4 +128,6 @@ def simulate(config):
     attrs["stick_tolerance"] = float(cfg.get("friction.stick_tolerance"))
     attrs.update(summary_attrs(res))
     ds.attrs.update(attrs)
-    return ds
+    from .io import tag
+
+    return tag(ds, "run")

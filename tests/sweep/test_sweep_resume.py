@@ -59,7 +59,8 @@ def _wait_for_blocks(proc, ck, n, timeout=60.0):
 
 def test_kill_and_resume_equals_uninterrupted(tmp_path):
     ref_out = tmp_path / "ref.nc"
-    assert main(SWEEP + ["-o", str(ref_out)]) == 0
+    # the points are slow on purpose (steady_tolerance 1e-15): many do not converge, so exit status 3
+    assert main(SWEEP + ["-o", str(ref_out)]) == 3
     ref = load_dataset(ref_out)
     assert ref.attrs["n_points"] == 400 and ref.attrs["block_size"] == 20
 
@@ -84,7 +85,7 @@ def test_kill_and_resume_equals_uninterrupted(tmp_path):
     assert n1 + 2 <= n2 < N_BLOCKS, (n1, n2)
     print(f"blocks on disk after Ctrl-C: {n1}, after SIGKILL: {n2} of {N_BLOCKS}")
     # 3. resume to the end (in process)
-    assert main(SWEEP + ["-o", str(out), "--resume"]) == 0
+    assert main(SWEEP + ["-o", str(out), "--resume"]) == 3
     assert not ck.exists()
     res = load_dataset(out)
     xr.testing.assert_identical(res, ref)

@@ -48,3 +48,55 @@ def print_metrics(m: dict, file=None):
         f"severity        {m['severity']:.4g}",
     ]
     print("\n".join(lines), file=file)
+
+
+# ------------------------------------------------------------------ exit statuses
+#: exit status when some points did not converge or failed (documented in the README)
+EXIT_INCOMPLETE = 3
+
+
+def status_summary(statuses, what="points") -> tuple[int, str]:
+    """``(exit status, one-line summary)`` of per-point statuses: 0 and "" when all converged,
+    :data:`EXIT_INCOMPLETE` and e.g. "3 of 40 points did not converge, 1 failed" otherwise."""
+    import numpy as np
+
+    st = np.asarray(statuses).astype(str).ravel()
+    n = st.size
+    failed = int(np.char.startswith(st, "failed").sum())
+    not_conv = int(n - failed - (st == "converged").sum())
+    if not (failed or not_conv):
+        return 0, ""
+    if n == 1:
+        what = str(st[0]) if failed else "did not reach its steady state (not converged)"
+        return EXIT_INCOMPLETE, f"the run {what} (exit status {EXIT_INCOMPLETE})"
+    parts = []
+    if not_conv:
+        parts.append(f"{not_conv} did not converge")
+    if failed:
+        reasons = sorted({s[len("failed: "):] or s for s in st if s.startswith("failed")})
+        parts.append(f"{failed} failed ({'; '.join(reasons[:3])})")
+    return EXIT_INCOMPLETE, (f"of {n} {what}, {' and '.join(parts)}: see their status "
+                             f"(exit status {EXIT_INCOMPLETE})")
+
+
+def finish_status(statuses, what="points") -> int:
+    """Print the summary of :func:`status_summary` on stderr when not all converged; return the
+    exit status."""
+    import sys
+
+    code, text = status_summary(statuses, what)
+    if code:
+        print(f"stickslip: {text}", file=sys.stderr)
+    return code
+
+
+def input_config_path(source):
+    """The file a config argument reads (as :func:`stickslip.load_config` resolves it)."""
+    from pathlib import Path
+
+    from ..config import EXAMPLES
+
+    path = Path(source)
+    if not path.exists() and (EXAMPLES / path.name).exists() and not path.parent.parts:
+        return EXAMPLES / path.name
+    return path

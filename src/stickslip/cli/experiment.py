@@ -16,7 +16,7 @@ import sys
 
 from ..errors import ConfigError
 from ..units import RPM_PER_RAD_S as RPM
-from .common import parse_sets, parse_window, print_metrics
+from .common import EXIT_INCOMPLETE, finish_status, input_config_path, parse_sets, parse_window, print_metrics
 
 _EPILOG = """examples:
   stickslip experiment analyze 175_completo.mat --channels examples/rig_channels.toml --window 37:41 --plot rig.png
@@ -106,6 +106,22 @@ def _raw():
     return argparse.RawDescriptionHelpFormatter
 
 
+def _check_outputs(args, output=None, derived=()):
+    """Outputs before any computation: not an input (data files, channel map, model), writable,
+    figures with a known extension (``--plot foo`` writes foo.png)."""
+    from .outputs import check_outputs, plot_path
+
+    files = getattr(args, "files", None) or [args.file]
+    inputs = [*files, args.channels]
+    if getattr(args, "model", None):
+        inputs.append(input_config_path(args.model))
+    outputs = [("-o", output, list(derived))] if output else []
+    if args.plot:
+        args.plot = str(plot_path(args.plot))
+        outputs.append(("--plot", args.plot, []))
+    check_outputs(outputs, inputs=inputs)
+
+
 def _read(path, channels):
     from ..experiment.readers import read_measurement
 
@@ -123,6 +139,7 @@ def run_analyze(args) -> int:
         stuck_stretches,
     )
 
+    _check_outputs(args)
     ds = _read(args.file, args.channels)
     window = parse_window(args.window)
     opts = {"stick_tolerance": args.stick_tolerance, "cutoff": args.cutoff}
@@ -168,6 +185,7 @@ def run_identify(args) -> int:
     from .. import load_config
     from ..experiment.identify import DEFAULT_FEATURES, identify
 
+    _check_outputs(args, args.output)
     ds = _read(args.file, args.channels)
     cfg = load_config(args.model)
     changes = parse_sets(args.set)
@@ -183,8 +201,6 @@ def run_identify(args) -> int:
     print(f"window          {w[0]:g}–{w[1]:g} s, stick tolerance {result.stick_tolerance * RPM:.3g} rpm, "
           f"{result.measured_cycle['n_cycles']} measured cycles")
     print(result.summary())
-    if not result.success:
-        print(f"warning: the least-squares fit did not converge ({result.message})", file=sys.stderr)
     _write_fitted(result, args)
     print(f"wrote {args.output}")
     if args.plot:
@@ -192,6 +208,10 @@ def run_identify(args) -> int:
 
         _agg()
         print(f"wrote {save_figure(plot_identification(result), args.plot)}")
+    if not result.success:
+        print(f"stickslip: the least-squares fit did not converge ({result.message}); exit status "
+              f"{EXIT_INCOMPLETE}", file=sys.stderr)
+        return EXIT_INCOMPLETE
     return 0
 
 
@@ -218,9 +238,9 @@ def _write_fitted(result, args):
                  f"{m['stick_fraction']:.3f} / {s['stick_fraction']:.3f} (stuck: |bit speed| <= "
                  f"{result.stick_tolerance * RPM:.3g} rpm).")
     text = "\n".join(lines) + "\n\n" + result.config.to_toml()
-    path = Path(args.output)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(text, encoding="utf-8")
+    from ..io import write_text
+
+    write_text(Path(args.output), text)
 
 
 def run_compare(args) -> int:
@@ -233,6 +253,13 @@ def run_compare(args) -> int:
         numerical_bifurcation,
     )
 
+    if args.output:
+        from pathlib import Path
+
+        out = Path(args.output)
+        _check_outputs(args, out, [out.with_name(out.stem + "_model" + (out.suffix or ".nc"))])
+    else:
+        _check_outputs(args)
     if args.windows is not None and not args.windows > 0:
         raise ConfigError("--windows", f"must be a positive number of seconds, got {args.windows:g}")
     runs = [_read(f, args.channels) for f in args.files]
@@ -285,7 +312,8 @@ def run_compare(args) -> int:
         _agg()
         fig = plot_bifurcation_comparison(exp, num, comparison=cmp)
         print(f"wrote {save_figure(fig, args.plot)}")
-    return 0
+    measured = [s for s in exp["status"].values.astype(str) if s.startswith("failed")]
+    return finish_status([*num["status"].values.astype(str), *measured], "points")
 
 
 def _print_points(exp, key):

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import parse_sets
+from .common import finish_status, input_config_path, parse_sets
 
 METHODS = ("sobol", "morris", "oat")
 
@@ -34,7 +34,7 @@ def register(sub):
                    "(volts for the rig; default 0.2-3 x nominal)")
     p.add_argument("--rpm-points", type=int, default=15, help="critical_rpm: grid values (default 15)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a nominal config value")
-    p.set_defaults(func=run)
+    p.set_defaults(func=run, checkpoint=lambda a: a.file)
 
 
 def run(args) -> int:
@@ -43,6 +43,13 @@ def run(args) -> int:
     from ..sensitivity import OUTPUTS, sensitivity
     from ..sensitivity.problem import parse_range_text
 
+    from .outputs import check_outputs, plot_path
+
+    outputs = [("-o", args.file, [])] if args.file else []
+    if args.plot:
+        args.plot = str(plot_path(args.plot))
+        outputs.append(("--plot", args.plot, []))
+    check_outputs(outputs, inputs=[input_config_path(args.config)])
     if not args.variable:
         raise ConfigError("--output", f"required: one of {', '.join(OUTPUTS)}")
     if not args.method:
@@ -76,7 +83,7 @@ def run(args) -> int:
 
         plot_sensitivity(ds, args.plot)
         print(f"wrote {args.plot}")
-    return 0
+    return finish_status(ds["sample_status"].values, "runs")
 
 
 def _unit(units):

@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
-from .common import parse_sets, print_metrics
+from .common import finish_status, input_config_path, parse_sets, print_metrics
+
+PLOTS = ("timeseries", "phase", "friction")
 
 
 def register(sub):
@@ -14,17 +16,41 @@ def register(sub):
     p.set_defaults(func=run)
 
 
+def _check_outputs(args):
+    from pathlib import Path
+
+    from .outputs import check_outputs
+
+    outputs = []
+    if args.output:
+        outputs.append(("-o", args.output, []))
+    if args.plot:
+        prefix = Path(args.plot)
+        figs = [prefix.with_name(f"{prefix.name}_{name}.png") for name in PLOTS]
+        outputs.append(("--plot", figs[0], figs[1:]))
+    check_outputs(outputs, inputs=[input_config_path(args.config)])
+
+
 def run(args) -> int:
+    import numpy as np
+
     from .. import load_config, metrics, simulate
     from ..io import save_dataset
 
+    _check_outputs(args)
     cfg = load_config(args.config)
     changes = parse_sets(args.set)
     if changes:
         cfg = cfg.replace(changes)
     ds = simulate(cfg)
-    print_metrics(metrics(ds))
-    print(f"status          {ds.attrs['status']}")
+    status = str(ds.attrs["status"])
+    if not status.startswith("failed") and not np.isfinite(ds["bit_speed"].values).any():
+        status = "failed: non-finite state"  # nothing finite to report (e.g. a diverging PI loop)
+    if status.startswith("failed"):
+        print("regime          unknown (no steady state: the run failed)")
+    else:
+        print_metrics(metrics(ds))
+    print(f"status          {status}")
     if args.output:
         save_dataset(ds, args.output)
         print(f"wrote {args.output}")
@@ -33,4 +59,4 @@ def run(args) -> int:
 
         for path in plot_run(ds, args.plot):
             print(f"wrote {path}")
-    return 0
+    return finish_status([status], "runs")

@@ -14,7 +14,7 @@ import math
 import sys
 
 from ..errors import ConfigError
-from .common import parse_sets
+from .common import finish_status, input_config_path, parse_sets
 
 _EPILOG_B = ("example: stickslip bifurcation examples/full_scale.toml --vary top_drive.speed "
              "--values 20rpm:200rpm:37 --initial both -o bif.nc --plot bif.png")
@@ -41,6 +41,7 @@ def _common(p):
     g = p.add_mutually_exclusive_group()
     g.add_argument("--progress", dest="progress", action="store_true", default=None, help="always show a progress bar")
     g.add_argument("--no-progress", dest="progress", action="store_false", help="never show a progress bar")
+    p.set_defaults(checkpoint=lambda a: a.output)  # where an interrupted run's finished points are
 
 
 def register(sub):
@@ -63,9 +64,23 @@ def register(sub):
     m.set_defaults(func=run_map)
 
 
+def _check_outputs(args):
+    """Outputs first, before any computation (see :mod:`.outputs`); ``--plot foo`` is foo.png."""
+    from .outputs import check_outputs, plot_path
+
+    outputs = []
+    if args.output:
+        outputs.append(("-o", args.output, []))
+    if args.plot:
+        args.plot = str(plot_path(args.plot))
+        outputs.append(("--plot", args.plot, []))
+    check_outputs(outputs, inputs=[input_config_path(args.config)])
+
+
 def _options(args):
     from .. import load_config
 
+    _check_outputs(args)
     if args.resume and not args.output:
         raise ConfigError("--resume", "needs -o FILE: the checkpoint lives next to the output (FILE.checkpoint/)")
     if args.block_size is not None and args.block_size < 1:
@@ -86,7 +101,7 @@ def run_bifurcation(args) -> int:
     ds = bifurcation(cfg, args.vary, args.values, args.initial, **kw)
     _report(ds)
     _finish(ds, args, "bifurcation")
-    return 0
+    return finish_status(ds["status"].values)
 
 
 def run_map(args) -> int:
@@ -96,7 +111,7 @@ def run_map(args) -> int:
     ds = stick_slip_map(cfg, tuple(args.x), tuple(args.y), args.initial, **kw)
     _report(ds)
     _finish(ds, args, "map")
-    return 0
+    return finish_status(ds["status"].values)
 
 
 def _finish(ds, args, kind):
@@ -110,8 +125,10 @@ def _finish(ds, args, kind):
 
         from ..plotting.sweeps import plot_bifurcation, plot_map
 
+        from ..io import save_figure
+
         fig = plot_bifurcation(ds) if kind == "bifurcation" else plot_map(ds)
-        fig.savefig(args.plot, dpi=130)
+        save_figure(fig, args.plot, dpi=130)
         plt.close(fig)
         print(f"wrote {args.plot}")
 

@@ -218,7 +218,9 @@ def experimental_bifurcation(source, key, values=None, *, windows=None, stick_to
         "n_points": n,
         "key_source": f"mean of the measured {channel!r} channel per window" if values is None else "given",
     })
-    return ds_out
+    from ..io import tag
+
+    return tag(ds_out, "experimental bifurcation")
 
 
 def _is_dataset(obj) -> bool:
@@ -342,7 +344,9 @@ def numerical_bifurcation(config, key, values, *, stick_tolerance="4 rpm", settl
         "stick_tolerance": _tolerance_value(stick_tolerance),
         "friction_scaled_with_wob": int(key == "bit.wob" and scale_friction and law in ("coulomb", "table")),
     })
-    return ds
+    from ..io import tag
+
+    return tag(ds, "numerical bifurcation")
 
 
 def _settled(sim, settle, span, m, tol, cutoff, min_stick, min_slip):

@@ -113,7 +113,9 @@ def _dataset(time, variables: dict, attrs: dict):
         valid_attrs = {"long_name": f"{key} sample is valid (finite and not a dropout)"}
         data_vars[f"{key}_valid"] = ("time", np.isfinite(values), valid_attrs)
     coords = {"time": ("time", time, {"units": "s", "long_name": "time"})}
-    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+    from ..io import tag
+
+    return tag(xr.Dataset(data_vars, coords=coords, attrs=attrs), "measurement")
 
 
 def detect_dropouts(values, sample_rate: float, settings: DropoutSettings | None = None):

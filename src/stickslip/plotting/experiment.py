@@ -18,9 +18,9 @@ def save_figure(fig, path, dpi=120) -> Path:
     """Save and close a figure (parent folders created); returns the path."""
     import matplotlib.pyplot as plt
 
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fig.savefig(path, dpi=dpi)
+    from ..io import save_figure as write_figure
+
+    path = write_figure(fig, Path(path), dpi=dpi)
     plt.close(fig)
     return path
 

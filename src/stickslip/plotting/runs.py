@@ -105,13 +105,15 @@ def plot_run(ds, prefix) -> list[Path]:
     matplotlib.use("Agg", force=False)
     import matplotlib.pyplot as plt
 
+    from ..io import save_figure
+
     prefix = Path(prefix)
     prefix.parent.mkdir(parents=True, exist_ok=True)
     out = []
     for name, fn in (("timeseries", plot_timeseries), ("phase", plot_phase), ("friction", plot_friction)):
         fig = fn(ds)
         path = prefix.with_name(f"{prefix.name}_{name}.png")
-        fig.savefig(path, dpi=120)
+        save_figure(fig, path, dpi=120)
         plt.close(fig)
         out.append(path)
     return out

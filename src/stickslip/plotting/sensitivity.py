@@ -227,8 +227,8 @@ def plot_sensitivity(ds, path=None):
             plot_curves(ds, ax=axs[0])
             plot_tornado(ds, ax=axs[1])
     if path is not None:
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fig.savefig(path, dpi=130)
+        from ..io import save_figure
+
+        save_figure(fig, Path(path), dpi=130)
         plt.close(fig)
     return fig

@@ -165,7 +165,9 @@ def sensitivity(config, params, output="severity", method="sobol", n=None, seed=
         **({"n_groups": int(len(X) // size), "n_groups_used": int(used.sum() // size)} if size else {}),
         **extra,
     })
-    return ds
+    from ..io import tag
+
+    return tag(ds, "sensitivity")
 
 
 def _index_attrs(name, units):

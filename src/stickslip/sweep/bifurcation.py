@@ -235,6 +235,9 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
         "n_failed": int(np.sum(np.char.startswith(status.astype(str), "failed"))),
         "stickslip_version": __version__,
     })
+    from ..io import tag
+
+    tag(ds, kind)
     if output is not None:
         from ..io import save_dataset
 

@@ -3,31 +3,46 @@
 A checkpoint is a directory (by default ``OUTPUT.checkpoint/`` next to the output file)::
 
     manifest.json        format, the sweep spec (config TOML, keys, values, initial, block plan)
-                         and its SHA-256 hash
+                         and its SHA-256 hash (the sweep's identity)
     block_000000.npz     the runner's outputs for the points of block 0 (incl. final states)
     block_000001.npz     ...
 
-Each file is written to a temporary name, flushed and renamed into place, so a killed process
-leaves either a complete block or none. :meth:`Checkpoint.open` with ``resume=True`` loads the
-finished blocks and refuses a checkpoint written for a different sweep.
+Every block verifies itself: it carries its identity (the SHA-256 of the sweep's hash and the
+block index) and a SHA-256 checksum of its arrays. On resume, a block that cannot be read
+(truncated, empty, a flipped byte), whose checksum does not match, or that belongs to another
+sweep or another index (a block copied in from elsewhere) is reported in a one-line
+:class:`CheckpointWarning`, deleted and run again: resume never crashes on a damaged block and
+never accepts a foreign one. Each file is written to a temporary name in the same directory,
+flushed and renamed into place (``os.replace``), so a killed process leaves either a complete
+block or none. :meth:`Checkpoint.open` with ``resume=True`` refuses a checkpoint written for a
+different sweep; a damaged manifest is rewritten (the blocks still verify against the sweep).
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import os
 import shutil
+import tempfile
+import warnings
 from pathlib import Path
 
 import numpy as np
 
 from ..errors import ConfigError
 
-__all__ = ["Checkpoint", "default_store", "spec_hash"]
+__all__ = ["Checkpoint", "CheckpointWarning", "default_store", "spec_hash", "block_identity", "saved_points",
+           "discard"]
 
-FORMAT = 1
+FORMAT = 2
 _BLOCK = "block_{:06d}.npz"
+_ID, _SUM = "__identity__", "__checksum__"
+
+
+class CheckpointWarning(UserWarning):
+    """A checkpoint block or manifest failed verification and is run (written) again."""
 
 
 def spec_hash(spec: dict) -> str:
@@ -36,19 +51,44 @@ def spec_hash(spec: dict) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
+def block_identity(digest: str, block_id: int) -> str:
+    """The identity of block ``block_id`` of the sweep whose spec hash is ``digest``."""
+    return hashlib.sha256(f"stickslip block {int(block_id)} of {digest}".encode()).hexdigest()
+
+
+def checksum(arrays: dict) -> str:
+    """SHA-256 over the names, dtypes, shapes and bytes of a block's arrays (in name order)."""
+    h = hashlib.sha256()
+    for k in sorted(arrays):
+        a = np.ascontiguousarray(arrays[k])
+        h.update(f"{k}|{a.dtype.str}|{a.shape}|".encode())
+        h.update(a.tobytes())
+    return h.hexdigest()
+
+
 def default_store(output) -> Path:
     """The checkpoint directory that belongs to an output file: ``OUTPUT.checkpoint``."""
     p = Path(output)
     return p.with_name(p.name + ".checkpoint")
 
 
-def _write_atomic(path: Path, write):
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        write(f)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+def write_atomic(path: Path, data: bytes):
+    """Write ``data`` to ``path`` through a temporary file in the same folder and ``os.replace``."""
+    path = Path(path)
+    fd, tmp = tempfile.mkstemp(prefix=path.name + ".", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, "wb") as f:
+            f.write(data)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        Path(tmp).unlink(missing_ok=True)
+        raise
+
+
+def _warn(message: str):
+    warnings.warn(message, CheckpointWarning, stacklevel=3)
 
 
 class Checkpoint:
@@ -69,49 +109,118 @@ class Checkpoint:
         path = Path(path)
         digest = spec_hash(spec)
         manifest = path / "manifest.json"
-        if path.exists() and manifest.exists():
+        if path.is_dir() and manifest.exists():
             if not resume:
                 raise ConfigError(field, f"{path} holds an unfinished sweep: rerun with --resume to continue it "
                                          "(or delete the directory to start again)")
-            try:
-                old = json.loads(manifest.read_text())
-            except (OSError, ValueError) as exc:
-                raise ConfigError(field, f"cannot read {manifest}: {exc}") from None
-            if old.get("hash") != digest:
+            old = _read_manifest(manifest)
+            if old is not None and old.get("hash") != digest:
                 what = _difference(old.get("spec", {}), spec)
                 raise ConfigError(field, f"{path} was written for a different sweep ({what} differ): "
                                          "resume it with the same config and options, or delete it to start again")
-            return cls(path, spec, digest)
-        if path.exists() and any(path.iterdir()):
+            ck = cls(path, spec, digest)
+            if old is None:
+                _warn(f"checkpoint manifest {manifest} is damaged: rewritten; its blocks are verified one by one")
+                ck._write_manifest()
+            return ck
+        if path.exists() and (not path.is_dir() or any(path.iterdir())):
             raise ConfigError(field, f"{path} exists and is not a sweep checkpoint: remove it or choose another output")
         path.mkdir(parents=True, exist_ok=True)
-        body = json.dumps({"format": FORMAT, "hash": digest, "spec": spec}, indent=1, sort_keys=True)
-        _write_atomic(manifest, lambda f: f.write(body.encode()))
-        return cls(path, spec, digest)
+        ck = cls(path, spec, digest)
+        ck._write_manifest()
+        return ck
+
+    def _write_manifest(self):
+        body = json.dumps({"format": FORMAT, "hash": self.digest, "spec": self.spec}, indent=1, sort_keys=True)
+        write_atomic(self.path / "manifest.json", body.encode())
 
     def finished(self) -> dict:
-        """``{block id: result dict}`` of the blocks on disk."""
+        """``{block id: result dict}`` of the blocks on disk that verify (see module doc); the others
+        are reported (:class:`CheckpointWarning`), deleted, and so run again."""
         out = {}
         for p in sorted(self.path.glob("block_*.npz")):
             try:
                 bid = int(p.stem.split("_")[1])
-                with np.load(p, allow_pickle=False) as z:
-                    out[bid] = {k: z[k] for k in z.files}
-            except (ValueError, OSError, KeyError):
-                continue  # an unreadable block is simply run again
+            except (IndexError, ValueError):
+                _warn(f"checkpoint file {p.name} is not a block of this sweep: ignored")
+                continue
+            result, problem = self._verify(p, bid)
+            if problem is None:
+                out[bid] = result
+            else:
+                _warn(f"checkpoint block {bid} ({p.name}) {problem}: running it again")
+                p.unlink(missing_ok=True)
         return out
 
+    def _verify(self, p: Path, bid: int):
+        """``(result, None)`` for a good block, ``(None, why)`` for a bad one. Never raises."""
+        try:
+            data = p.read_bytes()
+            if not data:
+                return None, "is empty (0 bytes)"
+            with np.load(io.BytesIO(data), allow_pickle=False) as z:
+                arrays = {k: z[k] for k in z.files}
+        except Exception as exc:  # noqa: BLE001 - any damage: BadZipFile, EOFError, zlib.error, CRC ...
+            return None, f"cannot be read ({type(exc).__name__}: {str(exc)[:80]})"
+        ident, stored = arrays.pop(_ID, None), arrays.pop(_SUM, None)
+        if ident is None or stored is None:
+            return None, "carries no identity or checksum (an older or foreign file)"
+        if str(ident) != block_identity(self.digest, bid):
+            return None, "belongs to another sweep or another block (foreign file)"
+        if str(stored) != checksum(arrays):
+            return None, "fails its checksum (damaged)"
+        return arrays, None
+
     def save(self, block_id: int, result: dict):
-        """Write one finished block (atomically)."""
+        """Write one finished block (atomically), with its identity and checksum."""
         arrays = {k: np.asarray(v) for k, v in result.items()}
         for k, v in arrays.items():
             if v.dtype == object:
                 arrays[k] = v.astype(str)
-        _write_atomic(self.path / _BLOCK.format(block_id), lambda f: np.savez(f, **arrays))
+        arrays[_SUM] = np.array(checksum(arrays))
+        arrays[_ID] = np.array(block_identity(self.digest, block_id))
+        buf = io.BytesIO()
+        np.savez(buf, **arrays)
+        write_atomic(self.path / _BLOCK.format(block_id), buf.getvalue())
 
     def remove(self):
         """Delete the checkpoint (after the assembled result is safely written)."""
         discard(self.path)
+
+
+def _read_manifest(manifest: Path):
+    """The manifest's contents, or None when it is damaged (unreadable, not JSON, no hash)."""
+    try:
+        old = json.loads(manifest.read_text())
+    except (OSError, ValueError):
+        return None
+    if not isinstance(old, dict) or not isinstance(old.get("hash"), str):
+        return None
+    return old
+
+
+def saved_points(path) -> int:
+    """Number of points in the verified blocks of the checkpoint(s) under ``path`` (0 if none);
+    for the messages of an interrupted command. Never raises."""
+    total = 0
+    path = Path(path)
+    try:
+        manifests = list(path.glob("**/manifest.json")) if path.is_dir() else []
+    except OSError:
+        return 0
+    for manifest in manifests:
+        old = _read_manifest(manifest)
+        if old is None:
+            continue
+        ck = Checkpoint(manifest.parent, old.get("spec"), old["hash"])
+        for p in manifest.parent.glob("block_*.npz"):
+            try:
+                result, problem = ck._verify(p, int(p.stem.split("_")[1]))
+            except (IndexError, ValueError):
+                continue
+            if problem is None and "status" in result:
+                total += int(np.asarray(result["status"]).size)
+    return total
 
 
 def discard(path):
