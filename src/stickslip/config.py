@@ -85,7 +85,14 @@ def _parse(key: str, dim: str, value):
         if not isinstance(value, (list, tuple)):
             raise ConfigError(key, f"expected a list, got {value!r}")
         return tuple(to_si(v, dim[5:], f"{key}[{i}]") for i, v in enumerate(value))
-    return to_si(value, dim, key)
+    out = to_si(value, dim, key)
+    if key in POSITIVE and not out > 0:
+        raise ConfigError(key, f"must be positive, got {value!r}")
+    return out
+
+
+#: keys whose value must be positive (the others are checked where they are used)
+POSITIVE = {"friction.stick_tolerance"}
 
 
 def _flatten(data) -> dict:

@@ -11,9 +11,14 @@ Definitions (over the steady part, or a given window):
   complete cycles in the window (for a periodic cycle: its maximum and minimum);
 * ``bit_speed_mean`` (rad/s): the time average over complete cycles;
 * ``stick_fraction``: the fraction of time the bit is stuck;
-* ``severity``: the stick-slip severity index ``(Ω_max − Ω_min) / (2 Ω_mean)`` — 0 for steady
+* ``severity``: the stick-slip severity index ``(Ω_max − Ω_min) / (2 |Ω_mean|)`` — 0 for steady
   rotation, about 1 for a cycle that stops the bit once per period, larger for violent cycles
   (NaN when the bit does not turn).
+
+Reverse rotation (a negative mean speed) is the mirror image of forward rotation: the speeds
+keep their sign (``bit_speed_min`` is the fastest backward speed, ``bit_speed_max`` 0 at a stick)
+and the severity, on ``|Ω|``, is the same as for the mirrored forward run. Extreme speeds that are
+rounding noise around a stick (``|Ω| ≤ 1e-12`` of the cycle's scale) are reported as 0.
 """
 
 from __future__ import annotations
@@ -29,13 +34,20 @@ METRIC_KEYS = ("regime", "period", "bit_speed_max", "bit_speed_min", "bit_speed_
 
 
 def severity(regime, w_max, w_min, w_mean) -> float:
-    """Stick-slip severity ``(Ω_max − Ω_min) / (2 Ω_mean)``; NaN when the bit does not turn or the
-    regime is unknown."""
-    if regime in ("stuck", "unknown") or not (w_mean > 0):
+    """Stick-slip severity ``(Ω_max − Ω_min) / (2 |Ω_mean|)`` (on |speed|: the same for forward and
+    reverse rotation); NaN when the bit does not turn or the regime is unknown."""
+    if regime in ("stuck", "unknown") or not (math.isfinite(w_mean) and w_mean != 0):
         return math.nan
     if regime == "steady":
         return 0.0
-    return (w_max - w_min) / (2.0 * w_mean)
+    return (w_max - w_min) / (2.0 * abs(w_mean))
+
+
+def _snap(values):
+    """Extreme speeds within rounding of zero (≤ 1e-12 of the largest magnitude) as 0."""
+    finite = [abs(v) for v in values if math.isfinite(v)]
+    scale = max(finite, default=0.0)
+    return [0.0 if math.isfinite(v) and abs(v) <= 1e-12 * scale else v for v in values]
 
 
 def metrics(ds, window=None) -> dict:
@@ -46,12 +58,14 @@ def metrics(ds, window=None) -> dict:
     """
     if window is None and "steady_regime" in ds.attrs:
         a = ds.attrs
+        w_max, w_min, w_mean = _snap([float(a["steady_bit_speed_max"]), float(a["steady_bit_speed_min"]),
+                                      float(a["steady_bit_speed_mean"])])
         return {
             "regime": a["steady_regime"],
             "period": float(a["steady_period"]),
-            "bit_speed_max": float(a["steady_bit_speed_max"]),
-            "bit_speed_min": float(a["steady_bit_speed_min"]),
-            "bit_speed_mean": float(a["steady_bit_speed_mean"]),
+            "bit_speed_max": w_max,
+            "bit_speed_min": w_min,
+            "bit_speed_mean": w_mean,
             "stick_fraction": float(a["steady_stick_fraction"]),
             "severity": float(a["steady_severity"]),
         }
@@ -76,8 +90,22 @@ def sampled_metrics(t, w, stuck, window=None, *, min_stick=0.0) -> dict:
     """Metrics from samples: time t (s), bit speed w (rad/s, NaN = invalid), stuck mask.
 
     ``window=None`` discards the first half of the record as transient. Stick phases shorter than
-    ``min_stick`` (s) are ignored (debouncing of measured data).
+    ``min_stick`` (s) are ignored (debouncing of measured data). Reverse rotation (negative mean
+    speed in the window) is analysed as its mirror image and mirrored back.
     """
+    t = np.asarray(t, float)
+    w = np.asarray(w, float)
+    win = window if window is not None else (t[0] + 0.5 * (t[-1] - t[0]), t[-1]) if t.size else (0.0, 0.0)
+    sel = (t >= win[0]) & (t <= win[1])
+    if sel.any() and np.isfinite(w[sel]).any() and np.nanmean(w[sel]) < 0:
+        out = _sampled(t, -w, stuck, window, min_stick=min_stick)
+        out["bit_speed_max"], out["bit_speed_min"] = -out["bit_speed_min"] + 0.0, -out["bit_speed_max"] + 0.0
+        out["bit_speed_mean"] = -out["bit_speed_mean"] + 0.0
+        return out
+    return _sampled(t, w, stuck, window, min_stick=min_stick)
+
+
+def _sampled(t, w, stuck, window, *, min_stick):
     t = np.asarray(t, float)
     w = np.asarray(w, float)
     stuck = np.asarray(stuck, bool)

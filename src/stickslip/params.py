@@ -205,10 +205,13 @@ class DrillString:
             _positive(field, getattr(self, name), allow_zero=True)
         if self.top_mode not in TOP_MODES:
             raise ConfigError("top_drive.mode", f"must be one of {', '.join(TOP_MODES)}, got {self.top_mode!r}")
-        if self.top_mode != "speed":
-            _positive("top_drive.inertia", self.top_inertia)
-        if self.top_mode == "pi" and (self.kp < 0 or self.ki <= 0):
-            raise ConfigError("top_drive.ki", "PI mode needs kp >= 0 and ki > 0")
+        if self.top_mode != "speed" or not math.isnan(self.top_inertia):
+            _positive("top_drive.inertia", self.top_inertia)  # given in speed mode too: still physical
+        if self.top_mode == "pi":
+            if not (math.isfinite(self.kp) and self.kp >= 0):
+                raise ConfigError("top_drive.kp", f"PI mode needs kp >= 0, got {self.kp:g}")
+            if not (math.isfinite(self.ki) and self.ki > 0):
+                raise ConfigError("top_drive.ki", f"PI mode needs ki > 0, got {self.ki:g}")
         _check_friction(self.friction)
 
     @classmethod

@@ -83,7 +83,12 @@ def to_si(value, dimension: str, field: str) -> float:
         except Exception as exc:  # tokenizer errors and the like
             raise ConfigError(field, f"cannot read {value!r} as a quantity ({exc})") from None
         try:
-            out = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
+            if not isinstance(q, ureg.Quantity):  # "5", "inf": pint returns a bare number
+                q = ureg.Quantity(float(q))
+            if q.unitless:  # a bare number in a string is SI, like a bare number
+                out = float(q.magnitude)
+            else:
+                out = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
         except pint.errors.DimensionalityError:
             want = target or "dimensionless"
             raise ConfigError(

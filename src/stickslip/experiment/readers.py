@@ -221,6 +221,8 @@ def _read_raw(path: Path, cmap: ChannelMap) -> _Raw:
         raise DataError("file", f"unknown format {suffix!r} of {path.name}; expected {known}")
     if not path.is_file():
         raise DataError("file", f"no such file: {path}")
+    if path.stat().st_size == 0:
+        raise DataError("file", f"{path.name} is empty (0 bytes)")
     return {"mat": _read_mat, "csv": _read_csv, "tdms": _read_tdms}[fmt](path, cmap)
 
 
@@ -317,6 +319,9 @@ def _read_tdms(path: Path, cmap: ChannelMap) -> _Raw:
     except Exception as exc:
         raise DataError("file", f"cannot read {path.name} as TDMS ({exc})") from None
     groups = {g.name: g for g in tdms.groups()}
+    if not any(g.channels() for g in groups.values()):
+        raise DataError("file", f"{path.name} is an empty TDMS file (no channels"
+                                f"{'' if groups else ', no groups'})")
     if cmap.tdms_group is not None and cmap.tdms_group not in groups:
         hint = suggest(cmap.tdms_group, groups)
         problem = f"no group {cmap.tdms_group!r} in {path.name}{hint}; groups: {_listing(groups)}"

@@ -157,6 +157,10 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
     branches = ["up", "down"] if initial == "both" else [initial]
     ngrid = int(np.prod(shape))
     ntot = ngrid * len(branches)
+    from .limits import check_size
+
+    check_size(ntot, " x ".join(a[0] for a in axes),
+               "sweep fewer values (a coarser START:STOP:NUM), or split the range into several sweeps")
     block_size = BLOCK_SIZE if block_size is None else int(block_size)
     if block_size < 1:
         raise ConfigError("--block-size", f"must be a positive integer, got {block_size}")

@@ -45,12 +45,25 @@ def key_units(dim: str) -> str:
     return DIMENSIONS[dim] or "1"
 
 
+def _is_bare_number(text: str) -> bool:
+    """A number without units, including ``nan`` and ``inf`` (refused later, as not finite)."""
+    if _NUMBER.match(text):
+        return True
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
 def _split_quantity(text: str, field: str):
-    """``"40kN"`` → (40000.0, True) in SI; a bare number → (value, False)."""
+    """``("40kN", True)`` for a quantity with units; ``("40", False)`` for a bare number (SI)."""
     t = text.strip()
     if not t:
         raise ConfigError(field, "empty value")
-    return t, not _NUMBER.match(t)
+    if _is_bare_number(t) and not math.isfinite(float(t)):
+        raise ConfigError(field, f"must be finite, got {t!r}")
+    return t, not _is_bare_number(t)
 
 
 def parse_spec(spec, dim: str, field: str) -> np.ndarray:
@@ -81,6 +94,9 @@ def parse_spec(spec, dim: str, field: str) -> np.ndarray:
         if n < 1 or str(n) != num.strip().lstrip("+"):
             raise ConfigError(field, f"NUM must be a positive integer, got {num.strip()!r} in {spec!r}")
         start, stop = _to_si(ta, ua, dim, field), _to_si(tb, ub, dim, field)
+        from .limits import check_size
+
+        check_size(n, field, f"use a smaller NUM than {n} in {spec!r}")
         return np.array([start]) if n == 1 else np.linspace(start, stop, n)
     items = [s for s in text.split(",")]
     if not text or any(not s.strip() for s in items):
