@@ -156,8 +156,14 @@ class Checkpoint:
         """``(result, None)`` for a good block, ``(None, why)`` for a bad one. Never raises."""
         try:
             data = p.read_bytes()
-            if not data:
-                return None, "is empty (0 bytes)"
+        except OSError as exc:
+            return None, f"cannot be read ({exc.strerror})"
+        return self._verify_bytes(data, bid)
+
+    def _verify_bytes(self, data: bytes, bid: int):
+        if not data:
+            return None, "is empty (0 bytes)"
+        try:
             with np.load(io.BytesIO(data), allow_pickle=False) as z:
                 arrays = {k: z[k] for k in z.files}
         except Exception as exc:  # noqa: BLE001 - any damage: BadZipFile, EOFError, zlib.error, CRC ...
