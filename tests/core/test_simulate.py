@@ -1,6 +1,7 @@
 """simulate(): dataset schema, metrics, friction laws, initial states, CLI in-process."""
 
 import math
+import tomllib
 
 import numpy as np
 import pytest
@@ -108,7 +109,9 @@ def test_cli_simulate_writes_outputs(full_scale_path, tmp_path, capsys):
     for name in ("timeseries", "phase", "friction"):
         assert (tmp_path / f"fig_{name}.png").stat().st_size > 10_000
     ds = xr.open_dataset(out)
-    assert "bit.wob" in ds.attrs["config"] or "wob" in ds.attrs["config"]
+    written = tomllib.loads(ds.attrs["config"])  # the --set values reached the written run's config
+    assert written["bit"]["wob"] == "80 kN" and written["simulation"]["duration"] == 60.0
+    assert ds.attrs["stickslip_kind"] == "run"
     ds.close()
 
 

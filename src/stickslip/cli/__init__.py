@@ -24,12 +24,12 @@ SUBCOMMANDS = ("simulate", "sweeps", "experiment", "sensitivity")
 
 
 class Parser(argparse.ArgumentParser):
-    """An argument parser that reads ``-60rpm:...`` or ``-5kN`` as a value, not as an option: any
-    argument starting with '-' and a digit (or '-.' and a digit) is a value."""
+    """An argument parser that reads ``-60rpm:...``, ``-5kN`` or ``-inf`` as a value, not as an
+    option: an argument starting with '-' and a digit ('-.' and a digit, '-inf', '-nan') is a value."""
 
     def __init__(self, *args, **kw):
         super().__init__(*args, **kw)
-        self._negative_number_matcher = re.compile(r"^-\.?\d")
+        self._negative_number_matcher = re.compile(r"^-(\.?\d|(inf|nan)\b)", re.IGNORECASE)
 
 
 def build_parser() -> argparse.ArgumentParser:
