@@ -222,6 +222,8 @@ def load_config(source) -> Config:
         raise ConfigError("config", f"file not found: {path}") from None
     except OSError as exc:
         raise ConfigError("config", f"cannot read {path}: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(str(path), f"not a text (UTF-8) file: byte {exc.start} cannot be decoded") from None
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -280,16 +282,18 @@ def _build_drill_string(cfg: Config) -> DrillString:
         if pipe is None or G is None:
             missing = next(k for k in ("drill_pipe.length", *pipe_geo) if not cfg.has(k))
             raise ConfigError(missing, "missing required value (or give lumped.stiffness)")
-        k = pipe.torsional_stiffness(G)
+        k = _derived("drill_pipe", pipe.torsional_stiffness(G), "torsional stiffness", "N·m/rad")
     bha = _tube(cfg, "bha") if any(cfg.has(k) for k in bha_geo) else None
     if _either(cfg, "lumped.bit_inertia", bha_geo, "bit inertia"):
         J1 = cfg.get("lumped.bit_inertia")
     else:
         if bha is None:
             raise ConfigError("bha.length", "missing required value (or give lumped.bit_inertia)")
-        J1 = bha.rotary_inertia
-    ratio = k / bha.torsional_stiffness(G) if (bha is not None and G is not None and pipe is not None
-                                                and not cfg.has("lumped.stiffness")) else math.nan
+        J1 = _derived("bha", bha.rotary_inertia, "rotary inertia", "kg·m²")
+    ratio = math.nan
+    if bha is not None and G is not None and pipe is not None and not cfg.has("lumped.stiffness"):
+        k_bha = bha.torsional_stiffness(G)
+        ratio = k / k_bha if k_bha > 0 and math.isfinite(k_bha) else math.nan
     # damping: each either lumped or from its factor
     if _either(cfg, "damping.bit", ("damping.mud_damping_factor",), "bit damping"):
         C1 = cfg.get("damping.bit")
@@ -318,6 +322,14 @@ def _build_drill_string(cfg: Config) -> DrillString:
         J2 = math.nan if mode == "speed" else cfg.require("top_drive.inertia", f"top_drive.mode = '{mode}'")
     return DrillString(bit_inertia=J1, top_inertia=J2, stiffness=k, friction=cfg.friction,
                        stiffness_ratio=ratio, **kw)
+
+
+def _derived(section: str, value: float, what: str, unit: str) -> float:
+    """A quantity derived from a section's values, refused when out of range (0, inf or NaN)."""
+    if not (math.isfinite(value) and value > 0):
+        raise ConfigError(section, f"the {what} derived from [{section}] is out of range ({value:g} {unit}): "
+                                   "check its values and units")
+    return value
 
 
 def _tube_partial(cfg: Config, sec: str):

@@ -15,6 +15,9 @@ class StickSlipError(ValueError):
     """Base class of the errors a user can fix (bad input, not a bug)."""
 
     def __init__(self, field: str, problem: str):
+        problem = " ".join(str(problem).splitlines()).strip()  # one line, whatever a library said
+        if field and any(c in str(field) for c in "\n\r\x0b\x0c\x1c\x1d\x1e\x85\u2028\u2029"):
+            field = repr(field)  # a key with a line break in it (from a file)
         self.field = field
         self.problem = problem
         super().__init__(f"{field}: {problem}" if field else problem)

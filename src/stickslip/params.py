@@ -26,7 +26,8 @@ TOP_MODES = ("torque", "speed", "pi")
 
 def polar_moment(outer_diameter: float, inner_diameter: float) -> float:
     """Polar area moment of inertia of a tube, ``π/32 (OD⁴ − ID⁴)`` (m⁴); diameters in m."""
-    return math.pi / 32.0 * (outer_diameter**4 - inner_diameter**4)
+    od2, id2 = outer_diameter * outer_diameter, inner_diameter * inner_diameter  # inf, not OverflowError
+    return math.pi / 32.0 * (od2 * od2 - id2 * id2)
 
 
 def shear_modulus(youngs_modulus: float, poisson_ratio: float) -> float:

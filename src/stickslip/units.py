@@ -71,7 +71,10 @@ def to_si(value, dimension: str, field: str) -> float:
     if isinstance(value, bool):
         raise ConfigError(field, f"expected a number or a quantity string, got {value!r}")
     if isinstance(value, (int, float)):
-        out = float(value)
+        try:
+            out = float(value)
+        except OverflowError:
+            raise ConfigError(field, f"number out of range ({len(str(abs(value)))} digits, too large for a float)") from None
     elif isinstance(value, str):
         import pint
 
