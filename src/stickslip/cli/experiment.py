@@ -253,13 +253,7 @@ def run_compare(args) -> int:
         numerical_bifurcation,
     )
 
-    if args.output:
-        from pathlib import Path
-
-        out = Path(args.output)
-        _check_outputs(args, out, [out.with_name(out.stem + "_model" + (out.suffix or ".nc"))])
-    else:
-        _check_outputs(args)
+    _check_outputs(args, args.output, [_model_output(args.output)] if args.output else [])
     if args.windows is not None and not args.windows > 0:
         raise ConfigError("--windows", f"must be a positive number of seconds, got {args.windows:g}")
     runs = [_read(f, args.channels) for f in args.files]
@@ -289,6 +283,21 @@ def run_compare(args) -> int:
     _print_points(exp, args.vary)
     print(f"model: {args.model}, {num.sizes[args.vary]} points, stick tolerance {_tol_rpm(tol):.3g} rpm"
           + (", friction torques scaled with the WOB" if num.attrs.get("friction_scaled_with_wob") else ""))
+    _print_discrepancy(cmp)
+    _write_comparison(exp, num, cmp, args)
+    measured = [s for s in exp["status"].values.astype(str) if s.startswith("failed")]
+    return finish_status([*num["status"].values.astype(str), *measured], "points")
+
+
+def _model_output(output):
+    """``FILE_model.nc`` next to the experimental diagram's ``FILE.nc``."""
+    from pathlib import Path
+
+    out = Path(output)
+    return out.with_name(out.stem + "_model" + (out.suffix or ".nc"))
+
+
+def _print_discrepancy(cmp):
     print(f"discrepancy over {cmp['n_points']} measured points inside the model's range:")
     print(f"  peak bit speed  RMS difference {100 * cmp['bit_speed_max_rms']:.1f} % of the mean measured peak")
     print(f"  min bit speed   RMS difference {100 * cmp['bit_speed_min_rms']:.1f} % of the mean measured peak")
@@ -296,6 +305,9 @@ def run_compare(args) -> int:
     print(f"  period          RMS relative difference {_pct(cmp['period_rms'])}")
     print(f"  stick fraction  RMS difference {_pct(cmp['stick_fraction_rms'], 'pt')}")
     print(f"  regime          agrees at {100 * cmp['regime_agreement']:.0f} % of the points")
+
+
+def _write_comparison(exp, num, cmp, args):
     if args.output:
         from pathlib import Path
 
@@ -303,7 +315,7 @@ def run_compare(args) -> int:
 
         out = Path(args.output)
         save_dataset(exp, out)
-        model_out = out.with_name(out.stem + "_model" + (out.suffix or ".nc"))
+        model_out = _model_output(out)
         save_dataset(num, model_out)
         print(f"wrote {out} and {model_out}")
     if args.plot:
@@ -312,8 +324,6 @@ def run_compare(args) -> int:
         _agg()
         fig = plot_bifurcation_comparison(exp, num, comparison=cmp)
         print(f"wrote {save_figure(fig, args.plot)}")
-    measured = [s for s in exp["status"].values.astype(str) if s.startswith("failed")]
-    return finish_status([*num["status"].values.astype(str), *measured], "points")
 
 
 def _print_points(exp, key):

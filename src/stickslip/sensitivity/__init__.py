@@ -129,6 +129,12 @@ def sensitivity(config, params, output="severity", method="sobol", n=None, seed=
         extra = {"critical_key": ckey, "rpm_range_low": float(grid[0]), "rpm_range_high": float(grid[-1]),
                  "rpm_points": int(rpm_points), "refine": int(refine)}
 
+    from ..sweep.limits import check_size
+
+    D = len(plist)
+    rows = {"sobol": n * (2 * D + 2), "morris": n * (D + 1)}.get(method, n * D + 1)
+    check_size(rows * (int(rpm_points) if output == "critical_rpm" else 1), "n",
+               f"use a smaller n (-n) than {n}, or fewer parameters")
     X, _ = sample(method, plist, n, int(seed))
     Y, status, regime = evaluate(cfg, keys, X, output, scheduler=scheduler, progress=progress, store=store,
                                  resume=resume, rpm_range=rpm_range, rpm_points=rpm_points, refine=refine)
