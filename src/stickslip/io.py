@@ -18,7 +18,7 @@ from pathlib import Path
 from .errors import DataError
 
 __all__ = ["KINDS", "SCHEMA_VERSION", "tag", "result_kind", "save_dataset", "load_dataset", "atomic_write",
-           "save_figure", "write_text"]
+           "check_writable", "save_figure", "write_text"]
 
 #: the result kinds: run, measurement, sweeps, experiment comparisons, sensitivity analyses
 KINDS = ("run", "measurement", "bifurcation", "map", "experimental bifurcation", "numerical bifurcation",
@@ -53,6 +53,33 @@ def result_kind(ds, source: str = "dataset") -> str:
         raise DataError(source, f"written with result schema {schema}, newer than this stickslip reads "
                                 f"({SCHEMA_VERSION}): upgrade stickslip")
     return str(kind)
+
+
+def check_writable(path, field: str = "output") -> Path:
+    """Refuse, before any work, an output ``path`` that cannot be written: empty, a directory, not
+    a regular file, or in a folder (its nearest existing ancestor) that is not a writable
+    directory (probed with a temporary file). Raises :class:`~stickslip.errors.ConfigError`."""
+    from .errors import ConfigError
+
+    if not str(path).strip():
+        raise ConfigError(field, "empty file name")
+    p = Path(path)
+    if p.is_dir():
+        raise ConfigError(field, f"{p} is a directory; give a file name")
+    if p.exists() and not p.is_file():
+        raise ConfigError(field, f"{p} exists and is not a regular file")
+    folder = p.parent
+    while not folder.exists() and folder.parent != folder:
+        folder = folder.parent
+    if not folder.is_dir():
+        raise ConfigError(field, f"cannot write {p}: {folder} is not a directory")
+    try:
+        fd, probe = tempfile.mkstemp(prefix=".stickslip-probe-", dir=folder)
+    except OSError as exc:
+        raise ConfigError(field, f"cannot write {p}: {folder} is not writable ({exc.strerror})") from None
+    os.close(fd)
+    os.unlink(probe)
+    return p
 
 
 def atomic_write(path, write) -> Path:

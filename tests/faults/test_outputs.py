@@ -196,3 +196,26 @@ def test_check_outputs_direct():
     assert plot_path("a/foo") == Path("a/foo.png") and plot_path("x.SVG") == Path("x.SVG")
     with pytest.raises(ConfigError, match="--plot"):
         plot_path("m.jpeg")
+
+
+def test_library_sweep_checks_its_output_first(tmp_path, monkeypatch):
+    from stickslip.sweep import execute
+
+    def boom(*a, **k):
+        raise AssertionError("computation started")
+
+    monkeypatch.setattr(execute, "run_block", boom)
+    (tmp_path / "d").mkdir()
+    with pytest.raises(ConfigError, match="is a directory"):
+        stickslip.bifurcation(FULL, "top_drive.speed", "40rpm:80rpm:2", output=tmp_path / "d")
+    _clean(tmp_path)
+
+
+def test_simulate_plot_prefix_with_a_format(tmp_path, cfg, capsys):
+    rc, out, err = _rc(capsys, ["simulate", cfg, "--set", "simulation.duration=20", "--plot", tmp_path / "run.pdf"])
+    assert rc in (0, 3), err
+    for name in ("timeseries", "phase", "friction"):
+        p = tmp_path / f"run_{name}.pdf"
+        assert p.read_bytes()[:4] == b"%PDF" and f"wrote {p}" in out
+    for bad in (".", str(tmp_path)):
+        assert _rc(capsys, ["bifurcation", cfg, *BIF, "--plot", bad])[0] == 2

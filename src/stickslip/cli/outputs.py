@@ -10,7 +10,6 @@ output file is replaced, atomically (a temporary file in the same folder, then `
 from __future__ import annotations
 
 import os
-import tempfile
 from pathlib import Path
 
 from ..errors import ConfigError
@@ -23,6 +22,8 @@ PLOT_EXTENSIONS = (".png", ".pdf", ".svg")
 def plot_path(path, option="--plot") -> Path:
     """A figure path with a known extension: ``foo`` → ``foo.png``; ``foo.xyz`` is refused."""
     p = Path(path)
+    if p.is_dir() or not p.name:
+        raise ConfigError(option, f"{path} is a directory; give a file name")
     ext = p.suffix.lower()
     if not ext:
         return p.with_name(p.name + ".png")
@@ -41,35 +42,11 @@ def _same(a: Path, b: Path) -> bool:
     return os.path.realpath(a) == os.path.realpath(b)
 
 
-def _writable_folder(path: Path, option: str):
-    """Refuse a path whose nearest existing ancestor is not a writable directory (probed)."""
-    parent = path.parent if str(path.parent) else Path(".")
-    folder = parent
-    while not folder.exists():
-        if folder.parent == folder:
-            break
-        folder = folder.parent
-    if not folder.is_dir():
-        raise ConfigError(option, f"cannot write {path}: {folder} is not a directory")
-    try:
-        fd, probe = tempfile.mkstemp(prefix=".stickslip-probe-", dir=folder)
-    except OSError as exc:
-        raise ConfigError(option, f"cannot write {path}: {folder} is not writable ({exc.strerror})") from None
-    os.close(fd)
-    os.unlink(probe)
-
-
 def check_output(path, option: str) -> Path:
     """Check one output path (see module doc) except for clashes; returns it as a Path."""
-    p = Path(path)
-    if not str(path).strip():
-        raise ConfigError(option, "empty file name")
-    if p.is_dir():
-        raise ConfigError(option, f"{p} is a directory; give a file name")
-    if p.exists() and not p.is_file():
-        raise ConfigError(option, f"{p} exists and is not a regular file")
-    _writable_folder(p, option)
-    return p
+    from ..io import check_writable
+
+    return check_writable(path, option)
 
 
 def check_outputs(outputs, inputs=()):

@@ -4,29 +4,27 @@ from __future__ import annotations
 
 from .common import finish_status, input_config_path, parse_sets, print_metrics
 
-PLOTS = ("timeseries", "phase", "friction")
-
 
 def register(sub):
     p = sub.add_parser("simulate", help="simulate one run and print its steady-state metrics")
     p.add_argument("config", help="model config (TOML)")
     p.add_argument("-o", "--output", help="write the run to this netCDF file")
-    p.add_argument("--plot", metavar="PREFIX", help="write PREFIX_timeseries.png, PREFIX_phase.png, PREFIX_friction.png")
+    p.add_argument("--plot", metavar="PREFIX", help="write PREFIX_timeseries.png, PREFIX_phase.png, PREFIX_friction.png "
+                   "(PREFIX.pdf or PREFIX.svg: those formats)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
     p.set_defaults(func=run)
 
 
 def _check_outputs(args):
-    from pathlib import Path
-
     from .outputs import check_outputs
 
     outputs = []
     if args.output:
         outputs.append(("-o", args.output, []))
     if args.plot:
-        prefix = Path(args.plot)
-        figs = [prefix.with_name(f"{prefix.name}_{name}.png") for name in PLOTS]
+        from ..plotting.runs import run_figure_paths
+
+        figs = run_figure_paths(args.plot)
         outputs.append(("--plot", figs[0], figs[1:]))
     check_outputs(outputs, inputs=[input_config_path(args.config)])
 

@@ -98,8 +98,22 @@ def plot_friction(ds, *, ax=None):
     return fig
 
 
+RUN_FIGURES = ("timeseries", "phase", "friction")
+
+
+def run_figure_paths(prefix) -> list[Path]:
+    """PREFIX_timeseries.png, PREFIX_phase.png, PREFIX_friction.png; a prefix ending in .png, .pdf
+    or .svg gives that format instead (``run.pdf`` → run_timeseries.pdf, ...)."""
+    prefix = Path(prefix)
+    ext = ".png"
+    if prefix.suffix.lower() in (".png", ".pdf", ".svg"):
+        prefix, ext = prefix.with_suffix(""), prefix.suffix
+    return [prefix.with_name(f"{prefix.name}_{name}{ext}") for name in RUN_FIGURES]
+
+
 def plot_run(ds, prefix) -> list[Path]:
-    """Write PREFIX_timeseries.png, PREFIX_phase.png and PREFIX_friction.png; return the paths."""
+    """Write the run's figures (:func:`run_figure_paths`: PREFIX_timeseries.png, PREFIX_phase.png,
+    PREFIX_friction.png) atomically; return the paths."""
     import matplotlib
 
     matplotlib.use("Agg", force=False)
@@ -107,12 +121,9 @@ def plot_run(ds, prefix) -> list[Path]:
 
     from ..io import save_figure
 
-    prefix = Path(prefix)
-    prefix.parent.mkdir(parents=True, exist_ok=True)
     out = []
-    for name, fn in (("timeseries", plot_timeseries), ("phase", plot_phase), ("friction", plot_friction)):
+    for fn, path in zip((plot_timeseries, plot_phase, plot_friction), run_figure_paths(prefix)):
         fig = fn(ds)
-        path = prefix.with_name(f"{prefix.name}_{name}.png")
         save_figure(fig, path, dpi=120)
         plt.close(fig)
         out.append(path)

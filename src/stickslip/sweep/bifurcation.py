@@ -139,6 +139,10 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
     from .store import default_store, discard
 
     _check_initial(initial)
+    if output is not None:
+        from ..io import check_writable
+
+        check_writable(output, "output")  # before any work, not after the sweep
     if first is not None and first not in FIRSTS:
         raise ConfigError("first", f"must be one of {', '.join(FIRSTS)}, got {first!r}")
     first_of = {"up": "rest", "down": "equilibrium"} if first is None else {"up": first, "down": first}
