@@ -226,7 +226,7 @@ def load_config(source) -> Config:
         raise ConfigError(str(path), f"not a text (UTF-8) file: byte {exc.start} cannot be decoded") from None
     try:
         data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+    except ValueError as exc:  # TOMLDecodeError, and integers too long to convert
         raise ConfigError(str(path), f"not valid TOML: {exc}") from None
     return Config.from_dict(data)
 

@@ -74,7 +74,8 @@ def to_si(value, dimension: str, field: str) -> float:
         try:
             out = float(value)
         except OverflowError:
-            raise ConfigError(field, f"number out of range ({len(str(abs(value)))} digits, too large for a float)") from None
+            digits = int(abs(value).bit_length() * 0.30103) + 1
+            raise ConfigError(field, f"number out of range (about {digits} digits, too large for a float)") from None
     elif isinstance(value, str):
         import pint
 

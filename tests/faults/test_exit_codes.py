@@ -3,9 +3,6 @@
 
 from __future__ import annotations
 
-import functools
-import sys
-
 import numpy as np
 import pytest
 from conftest import EXAMPLES
@@ -28,8 +25,9 @@ def _rc(capsys, argv):
 def few_steps(monkeypatch):
     """The kernel's step budget cut to 2000, so that a stiff run fails with 'too many steps' at once
     (the repro, k = 1e7 N*m/rad with J = 0.01 kg*m^2 or kp = 1e12, takes 20 million steps)."""
-    mod = sys.modules["stickslip.simulate"]
-    monkeypatch.setattr(mod, "settings", functools.partial(mod.settings, max_steps=2000))
+    from stickslip.system import settings
+
+    monkeypatch.setitem(settings.__kwdefaults__, "max_steps", 2000)
 
 
 def test_failed_run_exits_3_without_metrics(capsys, few_steps):

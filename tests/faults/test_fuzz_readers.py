@@ -85,3 +85,84 @@ def test_every_truncation_length_class(tmp_path, valid, suffix):
         path = tmp_path / f"t{n}{suffix}"
         path.write_bytes(data[:n])
         _read(path, cmap)
+
+
+# ------------------------------------------------------------------ channel maps
+def _map_values():
+    leaf = st.one_of(st.text(max_size=8), st.floats(), st.integers(-10**30, 10**30), st.booleans(),
+                     st.sampled_from(["s", "rpm", "N*m", "kN", "count", "blorp", "1 kHz", "-5 s", "0"]))
+    return st.recursive(leaf, lambda kids: st.one_of(st.lists(kids, max_size=3),
+                                                    st.dictionaries(st.text(max_size=6), kids, max_size=3)),
+                        max_leaves=6)
+
+
+@st.composite
+def channel_maps(draw, valid=None):
+    """A valid channel map damaged at random (values replaced, keys added or deleted)."""
+    import copy
+
+    from conftest import RIG_MAP
+
+    import tomllib
+
+    data = copy.deepcopy(tomllib.loads(RIG_MAP.read_text()))
+    keys = ["time", "bit_speed", "top_speed", "bit_torque", "wob"]
+    for _ in range(draw(st.integers(1, 3))):
+        action = draw(st.integers(0, 4))
+        if action <= 1:
+            ch = draw(st.sampled_from(keys))
+            if isinstance(data.get("channels"), dict) and isinstance(data["channels"].get(ch), dict):
+                data["channels"][ch][draw(st.sampled_from(["name", "unit", "scale", "counts_per_rev", "wrap",
+                                                           "x"]))] = draw(_map_values())
+        elif action == 2 and isinstance(data.get("channels"), dict):
+            data["channels"].pop(draw(st.sampled_from(keys)), None)
+        else:
+            data[draw(st.sampled_from(["channels", "sample_rate", "tdms", "csv", "speed_filter", "dropouts",
+                                       "x"]))] = draw(_map_values())
+    return data
+
+
+@FUZZ
+@given(channel_maps())
+def test_random_channel_maps(valid, data):
+    from stickslip.experiment.channels import load_channel_map
+
+    try:
+        load_channel_map(data)
+    except StickSlipError as exc:
+        assert "\n" not in str(exc)
+
+
+@FUZZ
+@given(st.binary(max_size=300))
+def test_random_channel_map_files(tmp_path_factory, data):
+    from stickslip.experiment.channels import load_channel_map
+
+    path = tmp_path_factory.mktemp("map") / "m.toml"
+    path.write_bytes(data)
+    try:
+        load_channel_map(path)
+    except StickSlipError as exc:
+        assert "\n" not in str(exc)
+
+
+@FUZZ
+@given(cmap=channel_maps(), suffix=st.sampled_from(SUFFIXES))
+def test_valid_file_with_a_damaged_map(tmp_path_factory, valid, cmap, suffix):
+    import copy
+
+    data, good = valid[suffix]
+    path = tmp_path_factory.mktemp("map") / f"f{suffix}"
+    path.write_bytes(data)
+    damaged = copy.deepcopy(good)
+    for k, v in cmap.items():  # the damage applied to this file's own map
+        if k != "channels":
+            damaged[k] = v
+        elif isinstance(v, dict):
+            for ch, spec in v.items():
+                if ch in damaged["channels"] and isinstance(spec, dict):
+                    damaged["channels"][ch] = {**damaged["channels"][ch],
+                                               **{a: b for a, b in spec.items() if a != "name"}}
+        else:
+            damaged["channels"] = v
+    _read(path, damaged)

@@ -164,3 +164,11 @@ def test_huge_sensitivity_refused_up_front(capsys):
     err = _error(capsys, ["sensitivity", FULL, "--param", "bit.wob=80kN:120kN", "--output", "severity",
                           "--method", "sobol", "-n", str(2**40)], "n")
     assert "points would need" in err and "smaller n" in err
+
+
+def test_absurd_numbers_in_a_config_file(tmp_path, capsys):
+    for text in ("9" * 5000, "9" * 400, "1e999"):
+        path = tmp_path / "big.toml"
+        path.write_text(f'model = "drill_string"\n[bit]\nwob = {text}\n')
+        rc, _, err = _rc(capsys, ["simulate", path])
+        assert rc == 2 and err.count("\n") == 1 and "Traceback" not in err, err

@@ -232,9 +232,11 @@ def load_channel_map(source) -> ChannelMap:
             text = path.read_text(encoding="utf-8")
         except OSError as exc:
             raise DataError("channels", f"cannot read channel map {str(path)!r} ({exc.strerror})") from None
+        except UnicodeDecodeError as exc:
+            raise DataError("channels", f"{str(path)!r} is not a text (UTF-8) file (byte {exc.start})") from None
         try:
             data = tomllib.loads(text)
-        except tomllib.TOMLDecodeError as exc:
+        except ValueError as exc:  # TOMLDecodeError, and integers too long to convert
             raise DataError("channels", f"{str(path)!r} is not valid TOML ({exc})") from None
         return parse_channel_map(data)
     raise DataError("channels", f"expected a path or a dict, got {type(source).__name__}")
