@@ -11,6 +11,7 @@ import copy
 import functools
 import math
 import tomllib
+from collections.abc import Sequence
 
 import numpy as np
 from dataclasses import dataclass, field
@@ -69,8 +70,21 @@ class _Schemas(dict):
 SCHEMA = _Schemas()
 
 
-def MODELS():  # noqa: N802 - kept callable: registered models may be added at run time
-    return _models.names()
+class _Names(Sequence):
+    """``MODELS``: the names of the registered models (read at each use: models may be registered
+    at run time)."""
+
+    def __getitem__(self, i):
+        return _models.names()[i]
+
+    def __len__(self):
+        return len(_models.names())
+
+    def __repr__(self):
+        return repr(_models.names())
+
+
+MODELS = _Names()
 
 
 def _model(name):
@@ -99,7 +113,14 @@ def _parse(key: str, dim: str, value, model=None):
         if not isinstance(value, (list, tuple)):
             raise ConfigError(key, f"expected a list, got {value!r}")
         return tuple(to_si(v, dim[5:], f"{key}[{i}]") for i, v in enumerate(value))
-    return to_si(value, dim, key)
+    out = to_si(value, dim, key)
+    if key in POSITIVE and not out > 0:
+        raise ConfigError(key, f"must be positive, got {value!r}")
+    return out
+
+
+#: keys whose value must be positive (the others are checked where they are used)
+POSITIVE = {"friction.stick_tolerance"}
 
 
 def _flatten(data) -> dict:
@@ -122,7 +143,7 @@ def _check_key(model: str, key: str):
     schema = SCHEMA[model]
     sec, _, name = key.partition(".")
     if sec not in schema:
-        other = [m for m in MODELS() if m != model and sec in SCHEMA[m]]
+        other = [m for m in tuple(MODELS) if m != model and sec in SCHEMA[m]]
         if other:
             raise ConfigError(sec, f"section [{sec}] is not used by model '{model}' (it belongs to '{other[0]}')")
         raise ConfigError(sec, f"unknown section [{sec}]{suggest(sec, schema)}")
@@ -151,7 +172,7 @@ class Config:
         if not isinstance(data, dict):
             raise ConfigError("config", f"expected a mapping of sections, got {type(data).__name__}")
         model = data.get("model")
-        names = MODELS()
+        names = tuple(MODELS)
         if model is None:
             raise ConfigError("model", f"missing required value (one of {', '.join(names)})")
         if model not in names:
@@ -248,9 +269,11 @@ def load_config(source) -> Config:
         raise ConfigError("config", f"file not found: {path}") from None
     except OSError as exc:
         raise ConfigError("config", f"cannot read {path}: {exc.strerror}") from None
+    except UnicodeDecodeError as exc:
+        raise ConfigError(str(path), f"not a text (UTF-8) file: byte {exc.start} cannot be decoded") from None
     try:
         data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as exc:
+    except ValueError as exc:  # TOMLDecodeError, and integers too long to convert
         raise ConfigError(str(path), f"not valid TOML: {exc}") from None
     return Config.from_dict(data)
 
@@ -287,6 +310,18 @@ def _build_friction(cfg: Config):
     if static is None or (np.ndim(static) == 0 and static == 0):
         static = torques[0] if torques else 0.0
     return Table(speeds, torques, static)
+
+
+def _derived(section: str, value, what: str, unit: str):
+    """A quantity derived from a section's values, refused when out of range (0, inf or NaN)."""
+    from .params import check, first_bad
+
+    v = np.asarray(value, dtype=float)
+    with np.errstate(invalid="ignore"):
+        ok = np.isfinite(v) & (v > 0)
+    check(section, ok, lambda: f"the {what} derived from [{section}] is out of range ({first_bad(v, ok):g} {unit}): "
+                               "check its values and units")
+    return value
 
 
 def _tube_partial(cfg: Config, sec: str):

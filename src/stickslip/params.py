@@ -29,7 +29,8 @@ TOP_MODES = ("torque", "speed", "pi")
 
 def polar_moment(outer_diameter: float, inner_diameter: float) -> float:
     """Polar area moment of inertia of a tube, ``π/32 (OD⁴ − ID⁴)`` (m⁴); diameters in m."""
-    return math.pi / 32.0 * (outer_diameter**4 - inner_diameter**4)
+    od2, id2 = outer_diameter * outer_diameter, inner_diameter * inner_diameter  # inf, not OverflowError
+    return math.pi / 32.0 * (od2 * od2 - id2 * id2)
 
 
 def shear_modulus(youngs_modulus: float, poisson_ratio: float) -> float:
@@ -227,11 +228,14 @@ class DrillString:
             _positive(field, getattr(self, name), allow_zero=True)
         if self.top_mode not in TOP_MODES:
             raise ConfigError("top_drive.mode", f"must be one of {', '.join(TOP_MODES)}, got {self.top_mode!r}")
-        if self.top_mode != "speed":
-            _positive("top_drive.inertia", self.top_inertia)
+        if self.top_mode != "speed" or not np.all(np.isnan(self.top_inertia)):
+            _positive("top_drive.inertia", self.top_inertia)  # given in speed mode too: still physical
         if self.top_mode == "pi":
-            _positive("top_drive.kp", self.kp, allow_zero=True)
-            _positive("top_drive.ki", self.ki)
+            kp, ki = np.asarray(self.kp, dtype=float), np.asarray(self.ki, dtype=float)
+            ok = np.isfinite(kp) & (kp >= 0)
+            check("top_drive.kp", ok, lambda: f"PI mode needs kp >= 0, got {first_bad(kp, ok):g}")
+            ok = np.isfinite(ki) & (ki > 0)
+            check("top_drive.ki", ok, lambda: f"PI mode needs ki > 0, got {first_bad(ki, ok):g}")
         _check_friction(self.friction)
 
     @classmethod

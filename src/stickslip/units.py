@@ -71,7 +71,11 @@ def to_si(value, dimension: str, field: str) -> float:
     if isinstance(value, bool):
         raise ConfigError(field, f"expected a number or a quantity string, got {value!r}")
     if isinstance(value, (int, float)):
-        out = float(value)
+        try:
+            out = float(value)
+        except OverflowError:
+            digits = int(abs(value).bit_length() * 0.30103) + 1
+            raise ConfigError(field, f"number out of range (about {digits} digits, too large for a float)") from None
     elif isinstance(value, str):
         import pint
 
@@ -83,7 +87,12 @@ def to_si(value, dimension: str, field: str) -> float:
         except Exception as exc:  # tokenizer errors and the like
             raise ConfigError(field, f"cannot read {value!r} as a quantity ({exc})") from None
         try:
-            out = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
+            if not isinstance(q, ureg.Quantity):  # "5", "inf": pint returns a bare number
+                q = ureg.Quantity(float(q))
+            if q.unitless:  # a bare number in a string is SI, like a bare number
+                out = float(q.magnitude)
+            else:
+                out = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
         except pint.errors.DimensionalityError:
             want = target or "dimensionless"
             raise ConfigError(

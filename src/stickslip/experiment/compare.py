@@ -79,7 +79,7 @@ def _key_dim(key, config=None):
     if not isinstance(key, str) or "." not in key:
         raise ConfigError("key", f"expected a config key 'section.key' such as 'bit.wob', got {key!r}")
     sec, _, name = key.partition(".")
-    for model in MODELS():
+    for model in MODELS:
         if name in SCHEMA[model].get(sec, {}):
             dim = SCHEMA[model][sec][name]
             if dim == "choice" or dim.startswith("list:"):
@@ -87,7 +87,7 @@ def _key_dim(key, config=None):
             return dim
     from ..errors import suggest
 
-    allkeys = sorted({f"{s}.{k}" for m in MODELS() for s in SCHEMA[m] for k in SCHEMA[m][s]})
+    allkeys = sorted({f"{s}.{k}" for m in MODELS for s in SCHEMA[m] for k in SCHEMA[m][s]})
     raise ConfigError(key, f"unknown config key{suggest(key, allkeys)}")
 
 
@@ -218,7 +218,9 @@ def experimental_bifurcation(source, key, values=None, *, windows=None, stick_to
         "n_points": n,
         "key_source": f"mean of the measured {channel!r} channel per window" if values is None else "given",
     })
-    return ds_out
+    from ..io import tag
+
+    return tag(ds_out, "experimental bifurcation")
 
 
 def _is_dataset(obj) -> bool:
@@ -342,7 +344,9 @@ def numerical_bifurcation(config, key, values, *, stick_tolerance="4 rpm", settl
         "stick_tolerance": _tolerance_value(stick_tolerance),
         "friction_scaled_with_wob": int(key == "bit.wob" and scale_friction and law in ("coulomb", "table")),
     })
-    return ds
+    from ..io import tag
+
+    return tag(ds, "numerical bifurcation")
 
 
 def _settled(sim, settle, span, m, tol, cutoff, min_stick, min_slip):

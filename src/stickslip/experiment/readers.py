@@ -113,7 +113,9 @@ def _dataset(time, variables: dict, attrs: dict):
         valid_attrs = {"long_name": f"{key} sample is valid (finite and not a dropout)"}
         data_vars[f"{key}_valid"] = ("time", np.isfinite(values), valid_attrs)
     coords = {"time": ("time", time, {"units": "s", "long_name": "time"})}
-    return xr.Dataset(data_vars, coords=coords, attrs=attrs)
+    from ..io import tag
+
+    return tag(xr.Dataset(data_vars, coords=coords, attrs=attrs), "measurement")
 
 
 def detect_dropouts(values, sample_rate: float, settings: DropoutSettings | None = None):
@@ -219,6 +221,8 @@ def _read_raw(path: Path, cmap: ChannelMap) -> _Raw:
         raise DataError("file", f"unknown format {suffix!r} of {path.name}; expected {known}")
     if not path.is_file():
         raise DataError("file", f"no such file: {path}")
+    if path.stat().st_size == 0:
+        raise DataError("file", f"{path.name} is empty (0 bytes)")
     return {"mat": _read_mat, "csv": _read_csv, "tdms": _read_tdms}[fmt](path, cmap)
 
 
@@ -315,6 +319,9 @@ def _read_tdms(path: Path, cmap: ChannelMap) -> _Raw:
     except Exception as exc:
         raise DataError("file", f"cannot read {path.name} as TDMS ({exc})") from None
     groups = {g.name: g for g in tdms.groups()}
+    if not any(g.channels() for g in groups.values()):
+        raise DataError("file", f"{path.name} is an empty TDMS file (no channels"
+                                f"{'' if groups else ', no groups'})")
     if cmap.tdms_group is not None and cmap.tdms_group not in groups:
         hint = suggest(cmap.tdms_group, groups)
         problem = f"no group {cmap.tdms_group!r} in {path.name}{hint}; groups: {_listing(groups)}"

@@ -23,7 +23,7 @@ from numba import njit
 from .._kernel.codes import STUCK
 from .._kernel.friction import NF, dynamic_torque, pack_friction
 from .._kernel.friction import static_torque as _static
-from ..config import COMMON, TUBE, _either, _tube, _tube_partial
+from ..config import COMMON, TUBE, _derived, _either, _tube, _tube_partial
 from ..errors import ConfigError
 from ..params import DrillString, _positive, check_poisson, shear_modulus
 from . import register
@@ -202,16 +202,20 @@ def build(cfg) -> DrillString:
         if pipe is None or G is None:
             missing = next(k for k in ("drill_pipe.length", *pipe_geo) if not cfg.has(k))
             raise ConfigError(missing, "missing required value (or give lumped.stiffness)")
-        k = pipe.torsional_stiffness(G)
+        k = _derived("drill_pipe", pipe.torsional_stiffness(G), "torsional stiffness", "N·m/rad")
     bha = _tube(cfg, "bha") if any(cfg.has(k) for k in bha_geo) else None
     if _either(cfg, "lumped.bit_inertia", bha_geo, "bit inertia"):
         J1_ = cfg.get("lumped.bit_inertia")
     else:
         if bha is None:
             raise ConfigError("bha.length", "missing required value (or give lumped.bit_inertia)")
-        J1_ = bha.rotary_inertia
-    ratio = k / bha.torsional_stiffness(G) if (bha is not None and G is not None and pipe is not None
-                                                and not cfg.has("lumped.stiffness")) else math.nan
+        J1_ = _derived("bha", bha.rotary_inertia, "rotary inertia", "kg·m²")
+    ratio = math.nan
+    if bha is not None and G is not None and pipe is not None and not cfg.has("lumped.stiffness"):
+        k_bha = np.asarray(bha.torsional_stiffness(G), dtype=float)
+        with np.errstate(invalid="ignore", divide="ignore"):
+            ratio = np.where(np.isfinite(k_bha) & (k_bha > 0), k / k_bha, math.nan)
+        ratio = float(ratio) if ratio.ndim == 0 else ratio
     C1_, Cs_ = _damping(cfg, k, J1_)
     mode = cfg.get("top_drive.mode")
     kw = dict(top_mode=mode, bit_damping=C1_, string_damping=Cs_, top_damping=cfg.get("damping.top", 0.0))

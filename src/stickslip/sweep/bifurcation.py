@@ -113,6 +113,10 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
     from .store import default_store, discard
 
     _check_initial(initial)
+    if output is not None:
+        from ..io import check_writable
+
+        check_writable(output, "output")  # before any work, not after the sweep
     if first is not None and first not in FIRSTS:
         raise ConfigError("first", f"must be one of {', '.join(FIRSTS)}, got {first!r}")
     first_of = {"up": "rest", "down": "equilibrium"} if first is None else {"up": first, "down": first}
@@ -131,6 +135,10 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
     branches = ["up", "down"] if initial == "both" else [initial]
     ngrid = int(np.prod(shape))
     ntot = ngrid * len(branches)
+    from .limits import check_size
+
+    check_size(ntot, " x ".join(a[0] for a in axes),
+               "sweep fewer values (a coarser START:STOP:NUM), or split the range into several sweeps")
     block_size = BLOCK_SIZE if block_size is None else int(block_size)
     if block_size < 1:
         raise ConfigError("--block-size", f"must be a positive integer, got {block_size}")
@@ -208,6 +216,9 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
         "n_failed": int(np.sum(np.char.startswith(status.astype(str), "failed"))),
         "stickslip_version": __version__,
     })
+    from ..io import tag
+
+    tag(ds, kind)
     if output is not None:
         from ..io import save_dataset
 
