@@ -668,6 +668,30 @@ def _near_equilibrium(P, tw, tT, mode, y, sc, tau, yeq):
 
 
 @njit(cache=True, error_model="numpy")
+def _runs_away(sec_t, sec_y, nsec, y, dy, t, sc):
+    """True if the bit speed grows without bound: accelerating at 10 × its scale, with no return to
+    the section for two cycles or a mean speed per cycle that grew over the last four cycles."""
+    if not (y[BIT_SPEED] * dy > 0.0 and abs(y[BIT_SPEED]) > 10.0 * sc[BIT_SPEED]):
+        return False
+    if nsec < 2:
+        return True
+    last = sec_t[(nsec - 1) % NB]
+    if t - last > 2.0 * (last - sec_t[(nsec - 2) % NB]):
+        return True
+    if nsec < 5:
+        return False
+    prev = -np.inf
+    for q in range(4):
+        a = (nsec - 5 + q) % NB
+        b = (nsec - 4 + q) % NB
+        w = abs(sec_y[b, BIT_ANGLE] - sec_y[a, BIT_ANGLE]) / (sec_t[b] - sec_t[a])
+        if not w > prev:
+            return False
+        prev = w
+    return True
+
+
+@njit(cache=True, error_model="numpy")
 def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, y, dy, t, res):
     """Best estimate over the last returns to the section when no steady state was recognised.
 
@@ -676,6 +700,11 @@ def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, 
     one (e.g. an "equilibrium" start inside the stick-slip range, never left for want of a
     perturbation) is reported with regime unknown. Returns the status.
     """
+    if mode != STUCK and _runs_away(sec_t, sec_y, nsec, y, dy, t, sc):
+        ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, y, sc, tau)
+        if not stable:
+            _set_steady(res, y[BIT_SPEED], t, RG_UNKNOWN)
+            return ST_RUNAWAY
     if nsec >= 2:
         m = min(nsec, NB // 2) - 1
         _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, m, res)
@@ -684,9 +713,6 @@ def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, 
         _set_steady(res, 0.0, t, RG_STUCK)
         return ST_NOT_CONVERGED
     ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, y, sc, tau)
-    if not stable and y[BIT_SPEED] * dy > 0.0 and abs(y[BIT_SPEED]) > 2.0 * sc[BIT_SPEED]:
-        _set_steady(res, y[BIT_SPEED], t, RG_UNKNOWN)
-        return ST_RUNAWAY
     _set_steady(res, y[BIT_SPEED], t, RG_STEADY if (stable or not ok) else RG_UNKNOWN)
     return ST_NOT_CONVERGED
 

@@ -1,0 +1,73 @@
+"""One classification for single runs and sweeps: steady rotation is "steady", however long the run.
+
+Before the engine shared its classification, ``simulate`` called stable steady rotation
+"oscillating" on runs of 300 s and more (an amplitude of 1e-7 relative: integration noise, shrinking
+with rtol), while the sweep engine said "steady" for the same points. A zero-damping string in
+torque mode ran into a raw ``brentq`` RuntimeError instead of reporting its runaway.
+"""
+
+import numpy as np
+import pytest
+
+import stickslip as ss
+from conftest import REPO
+from stickslip.sweep.runner import run_points
+
+NAVARRO_LOPEZ = REPO / "benchmarks" / "configs" / "navarro_lopez.toml"
+
+CASES = [
+    ("full", {"top_drive.speed": "150 rpm"}),
+    ("full", {"top_drive.speed": "160 rpm"}),
+    ("full", {"top_drive.speed": "200 rpm"}),
+    ("full", {"top_drive.mode": "torque", "top_drive.torque": "25 kN*m"}),
+    ("full", {"top_drive.mode": "pi", "top_drive.speed": "160 rpm"}),
+    ("nl", {"top_drive.torque": "6000 N*m", "bit.wob": "49 kN"}),
+    ("nl", {"top_drive.torque": "6000 N*m", "bit.wob": "50 kN"}),
+    ("nl", {"top_drive.torque": "6000 N*m", "bit.wob": "51 kN"}),
+]
+
+
+@pytest.mark.parametrize("which,changes", CASES)
+@pytest.mark.parametrize("duration", [300.0, 600.0])
+def test_stable_steady_rotation_is_steady_in_runs_and_sweeps(full_scale_path, which, changes, duration):
+    base = ss.load_config(full_scale_path if which == "full" else NAVARRO_LOPEZ)
+    cfg = base.replace({**changes, "simulation.duration": duration})
+    ds = ss.simulate(cfg)
+    swept = run_points(cfg, [{}])
+    assert ds.attrs["status"] == "converged" and swept["status"][0] == "converged"
+    assert ds.attrs["steady_regime"] == "steady" == swept["regime"][0]
+    assert ds.attrs["steady_bit_speed_max"] == ds.attrs["steady_bit_speed_min"]
+    assert ds.attrs["steady_bit_speed_max"] == pytest.approx(swept["bit_speed_max"][0], rel=1e-9)
+    assert ds.attrs["steady_severity"] == 0.0
+    # the run's own tail: what is left of the motion decays (a transient about a stable equilibrium,
+    # not a sustained oscillation), or is integration noise within the steady tolerance
+    t, w = ds.time.values, ds.bit_speed.values
+    late = np.ptp(w[t > duration - 20.0])
+    early = np.ptp(w[(t > duration - 40.0) & (t <= duration - 20.0)])
+    assert late < 0.9 * early or late <= 1e-6 * abs(w[-1])
+
+
+def runaway_config():
+    """The issue's repro: lumped k 522.05, J 585.82, no damping, torque mode 9920 N·m, WOB 100 kN."""
+    return {"model": "drill_string", "lumped": {"stiffness": 522.05, "bit_inertia": 585.82},
+            "top_drive": {"mode": "torque", "torque": "9920 N*m", "inertia": "2122 kg*m^2"},
+            "bit": {"radius": "0.155 m", "wob": "100 kN"},
+            "friction": {"law": "pavone", "static_coefficient": 0.8, "dynamic_coefficient": 0.5,
+                         "decay": "0.9 s/rad"}}
+
+
+def test_runaway_is_reported_not_raised():
+    ds = ss.simulate(runaway_config())
+    assert ds.attrs["status"] == "not converged: runaway"
+    assert ds.attrs["steady_regime"] == "unknown"
+    w = ds.bit_speed.values
+    assert w[-1] > 4 * w[len(w) // 10] > 0  # it does run away
+    swept = run_points(runaway_config(), [{}])
+    assert swept["status"][0] == "not converged: runaway" and swept["regime"][0] == "unknown"
+
+
+def test_damped_torque_mode_still_converges(full_scale_path):
+    """The runaway test must not catch a damped string accelerating to its steady speed."""
+    cfg = ss.load_config(full_scale_path).replace({"top_drive.mode": "torque", "top_drive.torque": "40 kN*m"})
+    ds = ss.simulate(cfg)
+    assert ds.attrs["status"] == "converged" and ds.attrs["steady_regime"] == "steady"
