@@ -188,10 +188,24 @@ def _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp):
 
 
 @njit(cache=True, error_model="numpy")
-def _new_mode(P, tw, tT, mode, y, Ts):
-    """Mode after a switching event at state y (the bit speed is set to zero at a stop)."""
+def _new_mode(P, tw, tT, mode, y, Ts, D):
+    """Mode after a switching event at state y (the bit speed is set to zero at a stop).
+
+    A located breakaway is one if the torque the bit must hold still grows in magnitude at the
+    recomputed event state (it then exceeds the limit at once, even if rounding left it a hair
+    below); where it does not — a graze of the limit within the interpolant's error — the bit
+    stays stuck.
+    """
     if mode == STUCK:
-        return 1 if stuck_torque(P, tw, tT, y) > 0.0 else -1
+        tq = stuck_torque(P, tw, tT, y)
+        if abs(tq) <= Ts:
+            rhs(P, tw, tT, STUCK, y, D, 0)
+            eps = 1e-6
+            for i in range(NS):
+                D[0, i] = y[i] + eps * D[0, i]
+            if not abs(stuck_torque(P, tw, tT, D[0])) > abs(tq):
+                return STUCK
+        return 1 if tq > 0.0 else -1
     y[BIT_SPEED] = 0.0
     tq = stuck_torque(P, tw, tT, y)
     if abs(tq) <= Ts:
@@ -813,6 +827,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
     stuck_next = 0.0  # next time to try to prove the bit stuck for good
     stuck_wait = tau
     ystar = np.empty(NS)
+    graze = False
 
     while t < t_end:
         if nsteps >= maxsteps:
@@ -837,7 +852,15 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
         nsteps += 1
 
         # ---- events inside the accepted step
-        th_ev = _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp)
+        th_ev = 2.0 if graze else _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp)
+        graze = False
+        if th_ev == 0.0 and mode != STUCK and y[BIT_SPEED] == 0.0:
+            # a bit that broke away at the limit turns back at once (its acceleration is rounding):
+            # it has not broken away; take this step stuck, without looking for a breakaway in it
+            mode = STUCK
+            rhs(P, tw, tT, mode, y, K, 0)
+            graze = True
+            continue
         if mode != STUCK:
             # extremum of Ω1 before the event (or the step end)
             a0 = K[0, BIT_SPEED]
@@ -944,9 +967,10 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 run_min = min(run_min, 0.0)
             t += hev
             y[:] = ynew
-            if mode == STUCK:
+            new = _new_mode(P, tw, tT, mode, y, Ts, dtmp)
+            if mode == STUCK and new != STUCK:
                 nbreak += 1
-            mode = _new_mode(P, tw, tT, mode, y, Ts)
+            mode = new
             rhs(P, tw, tT, mode, y, K, 0)
             stat_since = -1.0
             stat_checked = False
