@@ -133,6 +133,7 @@ def run_analyze(args) -> int:
     print(f"file            {args.file}")
     print(f"window          {w[0]:g}–{w[1]:g} s")
     print(f"stick tolerance {tol * RPM:.3g} rpm")
+    _print_quality(ds, window, opts)
     print_metrics(m)
     stretches = stuck_stretches(ds, args.min_stuck, **opts)
     if stretches:
@@ -193,6 +194,17 @@ def run_identify(args) -> int:
         _agg()
         print(f"wrote {save_figure(plot_identification(result), args.plot)}")
     return 0
+
+
+def _print_quality(ds, window, opts):
+    from ..experiment.metrics import data_quality, describe_quality
+
+    q = data_quality(ds, window, **opts)
+    lines = describe_quality(q)
+    if not any(q["invalid"].values()):
+        lines.insert(0, f"all {q['samples']} samples valid in every channel")
+    for i, line in enumerate(lines):
+        print(f"{'data' if i == 0 else '':<16}{line}")
 
 
 def _write_fitted(result, args):

@@ -60,6 +60,7 @@ from .metrics import (
     _breakaways,
     _check_window,
     cycle_features,
+    data_quality,
     friction_curve,
     measured_metrics,
     prepare,
@@ -137,6 +138,9 @@ class Identification:
         Operating conditions taken from the measurement (``bit.wob`` = the window's mean WOB).
     measured_dataset : xarray.Dataset
         The measured run (for plots).
+    quality : dict
+        :func:`~.metrics.data_quality` of the window: invalid samples and stretches per channel,
+        cycles and whole cycles (the fit uses whole cycles only).
     """
 
     config: Config
@@ -169,13 +173,16 @@ class Identification:
     structural_keys: tuple = field(default_factory=tuple)
     operating: dict = field(default_factory=dict)
     measured_dataset: object = field(default=None, repr=False)
+    quality: dict = field(default_factory=dict, repr=False)
 
     def __str__(self) -> str:
         return self.summary()
 
     def summary(self) -> str:
         """Readable lines: each key with value ± σ, the residual, measured vs simulated features."""
-        lines = []
+        from .metrics import describe_quality
+
+        lines = [f"data: {line}" for line in (describe_quality(self.quality) if self.quality else [])]
         width = max(len(k) for k in self.fitted)
         for key, value in self.operating.items():
             lines.append(f"{key:<{width}}  {value:.5g} N  (operating point: the window's measured mean WOB)")
@@ -641,4 +648,5 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
         sim_window=sim_window, window=window, stick_tolerance=tol, cutoff=cutoff, measured_cycle=mcyc,
         simulated_cycle=scyc, curve=curve, success=success, message=message, nfev=nfev, correlation=corr,
         structural_keys=tuple(structural), operating=operating, measured_dataset=ds,
+        quality=data_quality(ds, window, **opts),
     )

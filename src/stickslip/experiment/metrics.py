@@ -44,6 +44,8 @@ __all__ = [
     "MIN_STICK",
     "STICK_TOLERANCE_FLOOR",
     "cycle_features",
+    "data_quality",
+    "describe_quality",
     "friction_curve",
     "lowpass",
     "measured_metrics",
@@ -59,6 +61,9 @@ NOISE_FACTOR = 5.0
 MIN_STICK = 0.010
 #: default longest slip gap filled between stuck samples, s
 MIN_SLIP = 0.010
+#: longest stretch of invalid samples bridged inside a cycle, s; a longer one could hide a stick
+#: phase or a breakaway, so the cycle holding it is not used
+MAX_GAP = 0.005
 FILTER_ORDER = 4
 _SMOOTH_SAMPLES = 21
 
@@ -87,6 +92,9 @@ class Prepared:
         Hz.
     min_stick : float
         s.
+    gaps : numpy.ndarray of int
+        Indices ``i`` (into ``t``) after which a stretch of invalid samples longer than
+        ``max_gap`` was dropped: samples ``i`` and ``i + 1`` are not neighbours in time.
     """
 
     t: np.ndarray
@@ -97,6 +105,13 @@ class Prepared:
     window: tuple
     sample_rate: float
     min_stick: float
+    gaps: np.ndarray = None
+
+    def whole(self, a, b) -> bool:
+        """True when no dropped stretch lies between samples ``a - 1`` and ``b`` (a whole cycle)."""
+        if self.gaps is None or self.gaps.size == 0:
+            return True
+        return not bool(np.any((self.gaps >= a - 1) & (self.gaps < b)))
 
 
 def lowpass(t, x, cutoff):
@@ -241,7 +256,8 @@ def prepare(ds, window=None, *, stick_tolerance=None, cutoff=None, min_stick=MIN
     tt, ww = t[sel], w[sel]
     stuck = _debounce(tt, np.abs(ww) <= tol, min_slip)
     fs = float(1.0 / np.median(np.diff(t)))
-    return Prepared(tt, ww, stuck, None if torque is None else torque[sel], tol, window, fs, min_stick)
+    gaps = np.flatnonzero(np.diff(tt) > MAX_GAP + 1.5 / fs)
+    return Prepared(tt, ww, stuck, None if torque is None else torque[sel], tol, window, fs, min_stick, gaps)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -277,7 +293,93 @@ def measured_metrics(ds, window=None, *, stick_tolerance=None, cutoff=None, min_
     """
     p = prepare(ds, window, stick_tolerance=stick_tolerance, cutoff=cutoff, min_stick=min_stick, min_slip=min_slip)
     out = sampled_metrics(p.t, p.w, p.stuck, p.window, min_stick=p.min_stick)
+    if p.gaps.size and out["regime"] == "stick-slip":
+        out.update(_whole_cycle_metrics(p))
     return {k: out[k] for k in METRIC_KEYS}
+
+
+def _whole_cycles(p: Prepared) -> list:
+    """``(a, b)`` index pairs of consecutive breakaways with no dropped stretch in between."""
+    breaks, _, _ = _breakaways(p)
+    return [(a, b) for a, b in itertools.pairwise(breaks) if p.whole(a, b)]
+
+
+def _whole_cycle_metrics(p: Prepared) -> dict:
+    """Stick-slip metrics from whole valid cycles only (the record has dropped stretches).
+
+    Same definitions as :func:`stickslip.metrics.sampled_metrics` on contiguous cycles: the period
+    is the mean cycle length, the peak the mean of the cycles' maxima, the mean speed and stick
+    fraction time means over the cycles. No cycle is whole: all NaN.
+    """
+    cycles = _whole_cycles(p)
+    if not cycles:
+        return dict.fromkeys(("period", "bit_speed_max", "bit_speed_min", "bit_speed_mean", "stick_fraction",
+                              "severity"), math.nan)
+    span = sum(p.t[b] - p.t[a] for a, b in cycles)
+    mean = sum(np.trapezoid(p.w[a:b + 1], p.t[a:b + 1]) for a, b in cycles) / span
+    stick = sum(np.trapezoid(p.stuck[a:b + 1].astype(float), p.t[a:b + 1]) for a, b in cycles) / span
+    wmax = float(np.mean([np.max(p.w[a:b]) for a, b in cycles]))
+    wmin = float(min(0.0, np.mean([np.min(p.w[a:b]) for a, b in cycles])))
+    from ..metrics import severity
+
+    return {"period": float(span / len(cycles)), "bit_speed_max": wmax, "bit_speed_min": wmin,
+            "bit_speed_mean": float(mean), "stick_fraction": float(stick),
+            "severity": severity("stick-slip", wmax, wmin, float(mean))}
+
+
+def data_quality(ds, window=None, *, stick_tolerance=None, cutoff=None, min_stick=MIN_STICK,
+                 min_slip=MIN_SLIP, channels=None) -> dict:
+    """What is missing in a window, and what the metrics use.
+
+    Returns
+    -------
+    dict
+        ``samples`` (in the window), ``invalid`` ({channel: count of NaN or flagged samples}),
+        ``stretches`` ({channel: [(t0, t1, n), ...] runs of invalid samples}), ``cycles`` (complete
+        stick-slip cycles of the bit speed), ``whole_cycles`` (those without a dropped stretch
+        longer than :data:`MAX_GAP`: the only ones the metrics and the fit use), ``max_gap`` (s).
+    """
+    t = np.asarray(ds["time"].values, dtype=float)
+    window = _check_window(window, t)
+    sel = _window_mask(t, window)
+    names = channels or [str(v) for v in ds.data_vars if not str(v).endswith("_valid")
+                         and ds[v].dims == ("time",)]
+    invalid, stretches = {}, {}
+    for name in names:
+        bad = ~np.isfinite(_valid_values(ds, name)[sel])
+        invalid[name] = int(bad.sum())
+        starts, stops = _runs(bad)
+        tt = t[sel]
+        stretches[name] = [(float(tt[a]), float(tt[b - 1]), int(b - a)) for a, b in zip(starts, stops)]
+    out = {"samples": int(sel.sum()), "invalid": invalid, "stretches": stretches, "max_gap": MAX_GAP,
+           "cycles": 0, "whole_cycles": 0}
+    try:
+        p = prepare(ds, window, stick_tolerance=stick_tolerance, cutoff=cutoff, min_stick=min_stick,
+                    min_slip=min_slip)
+    except DataError:
+        return out
+    breaks, _, _ = _breakaways(p)
+    out["cycles"] = max(breaks.size - 1, 0)
+    out["whole_cycles"] = len(_whole_cycles(p))
+    return out
+
+
+def describe_quality(q: dict, limit: int = 6) -> list:
+    """Readable lines for :func:`data_quality` (one per channel with invalid samples)."""
+    lines = []
+    n = max(q["samples"], 1)
+    for name, count in q["invalid"].items():
+        if not count:
+            continue
+        runs = q["stretches"][name]
+        shown = ", ".join(f"{a:.3f}–{b:.3f} s" if k > 1 else f"{a:.3f} s" for a, b, k in runs[:limit])
+        more = f", … ({len(runs) - limit} more)" if len(runs) > limit else ""
+        lines.append(f"{name}: {count} of {q['samples']} samples invalid ({100 * count / n:.1f} %), "
+                     f"in {len(runs)} run(s): {shown}{more}")
+    if q["cycles"]:
+        lines.append(f"cycles: {q['whole_cycles']} of {q['cycles']} whole (no invalid stretch longer than "
+                     f"{1000 * q['max_gap']:g} ms); metrics use the whole cycles only")
+    return lines
 
 
 def _breakaways(p: Prepared):
@@ -299,18 +401,19 @@ def cycle_features(ds, window=None, *, stick_tolerance=None, cutoff=None, min_st
         ``bit_speed_mean`` (rad/s), ``stick_fraction`` — arrays over the complete cycles —, and
         ``phase`` (0…1, ``phase_points`` values), ``waveform`` (the cycles' bit speed resampled
         over the normalised cycle and averaged, rad/s; phase 0 = breakaway), ``waveform_std``
-        (its cycle-to-cycle standard deviation), ``torque_waveform`` (the same for the bit
+        (its cycle-to-cycle standard deviation; cycles holding a stretch of invalid samples
+        longer than :data:`MAX_GAP` are left out), ``torque_waveform`` (the same for the bit
         torque, NaN without one), ``tolerance`` (rad/s), ``n_cycles``.
     """
     p = prepare(ds, window, stick_tolerance=stick_tolerance, cutoff=cutoff, min_stick=min_stick, min_slip=min_slip)
-    breaks, _, _ = _breakaways(p)
+    cycles = _whole_cycles(p)  # cycles holding a dropped stretch are left out
     phase = np.linspace(0.0, 1.0, int(phase_points), endpoint=False)
-    n = max(breaks.size - 1, 0)
+    n = len(cycles)
     feats = {k: np.full(n, np.nan) for k in ("start", "period", "bit_speed_max", "bit_speed_min",
                                               "bit_speed_mean", "stick_fraction")}
     waves = np.full((n, phase.size), np.nan)
     twaves = np.full((n, phase.size), np.nan)
-    for i, (a, b) in enumerate(itertools.pairwise(breaks)):
+    for i, (a, b) in enumerate(cycles):
         t, w, s = p.t[a:b + 1], p.w[a:b + 1], p.stuck[a:b + 1].astype(float)
         span = t[-1] - t[0]
         feats["start"][i] = t[0]
@@ -422,8 +525,8 @@ def friction_curve(ds, window=None, *, bins=20, stick_tolerance=None, cutoff=Non
     starts, stops = _runs(p.stuck)
     peaks, t0s, t1s = [], [], []
     for a, b in zip(starts, stops):
-        if p.t[min(b, p.t.size - 1)] - p.t[a] < p.min_stick or a == 0 or b >= p.t.size:
-            continue  # short, or cut by the window edge (its breakaway torque is unknown)
+        if p.t[min(b, p.t.size - 1)] - p.t[a] < p.min_stick or a == 0 or b >= p.t.size or not p.whole(a, b):
+            continue  # short, cut by the window edge or by a dropped stretch (breakaway torque unknown)
         seg = T[a:b]
         if np.isfinite(seg).any():
             peaks.append(float(np.nanmax(seg)))
