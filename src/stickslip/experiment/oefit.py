@@ -1,0 +1,528 @@
+"""Output-error identification on the raw channels, one or several windows jointly.
+
+:func:`identify_output` fits the chosen config keys — friction and structure together — so that
+what the model's sensors would read matches what the rig's sensors did read, over every whole
+cycle of every window:
+
+* the **signals** are those of the record as read (:func:`~.cycles.default_signals`: encoder
+  angles where there are encoders, compared as increments, so the counts are never
+  differentiated; else the speeds; the bit torque; the motor current);
+* each measured cycle is compared with the model **re-synchronised at its breakaway**
+  (:func:`~.cycles.cycle_residuals`), so phase is not lost over many cycles; cycles cut by invalid
+  samples are left out (never interpolated through);
+* each signal is weighted by its **noise as estimated from the data**
+  (:func:`~.cycles.noise_sigma`); when the model cannot follow a signal to its noise (reduced χ² of
+  that signal above 4 — model error, as on a real rig) its σ is raised to the RMS misfit and the
+  fit repeated once: the maximum-likelihood weights with one unknown variance per signal;
+* brake friction is a **coefficient × the measured normal force**: the model's ``bit.wob`` is each
+  window's mean measured WOB (the Pavone law ``WOB·R·(μc + (μs − μc) e^{−γ|Ω|})`` then predicts
+  another brake force; with a Coulomb or table law the torques are in N·m and do not follow it);
+* all keys are fitted jointly by :func:`scipy.optimize.least_squares` in log of each value.
+  ``local`` keys (e.g. ``motor.voltage``) get one value per window — the operating point —, the
+  others are shared (the structure).
+
+Uncertainty: the quick estimate ``cov = s² (JᵀJ)⁻¹`` (``s² = max(1, χ²/dof)``); correlations;
+95 % intervals ``value · exp(±1.96 σ_log)``; a key is **identifiable** when its 95 % interval is
+finite and within a factor 1.5 of the value (σ_log < 0.2) — a key that changes nothing has an
+unbounded interval. :func:`bootstrap` gives parametric-bootstrap intervals (refits on the fitted
+model's predictions plus noise of the estimated σ).
+"""
+
+from __future__ import annotations
+
+import math
+import time as _time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..config import Config, load_config
+from ..errors import ConfigError, DataError, StickSlipError
+from .cycles import check_signals, cycle_residuals, measured_cycles, simulated_breakaways
+from .identify import _as_si, _check_effect, _check_fit_keys
+from .metrics import MIN_SLIP, MIN_STICK, _check_window, data_quality
+
+__all__ = ["OutputFit", "identify_output", "bootstrap", "IDENTIFIABLE_SIGMA"]
+
+PENALTY = 1e3
+IDENTIFIABLE_SIGMA = 0.2  # largest σ of log(value) of an identifiable key
+REWEIGHT_CHI2 = 4.0
+REWEIGHT_PASSES = 3
+TORQUE_KEYS = ("friction.static_torque", "friction.dynamic_torque", "friction.torques")
+Z95 = 1.959963984540054
+
+
+@dataclass
+class OutputFit:
+    """Result of :func:`identify_output` (values SI; ``local`` values per window)."""
+
+    config: Config
+    fitted: dict
+    uncertainty: dict
+    interval: dict
+    identifiable: dict
+    correlation: np.ndarray
+    keys: tuple
+    local: dict
+    windows: list
+    cycles: list = field(repr=False)
+    configs: list = field(repr=False)
+    simulations: list = field(repr=False)
+    sim_breaks: list = field(repr=False)
+    signal_rms: list
+    sigma: list
+    chi2_reduced: float
+    success: bool
+    message: str
+    nfev: int
+    seconds: float
+    quality: list = field(repr=False)
+    settle: float = 3.0
+    bootstrap: dict = field(default_factory=dict)
+    _problem: object = field(default=None, repr=False)
+
+    def __str__(self):
+        return self.summary()
+
+    def summary(self) -> str:
+        from .metrics import describe_quality
+
+        lines = []
+        for (t0, t1), mc, q in zip(self.windows, self.cycles, self.quality):
+            wob = f", mean brake force {mc.wob:.4g} N" if math.isfinite(mc.wob) else ""
+            lines.append(f"window {t0:g}–{t1:g} s: {mc.n_cycles} whole cycles ({mc.n_skipped} left out){wob}")
+            lines += [f"  data: {x}" for x in describe_quality(q)]
+        width = max(len(k) for k in self.fitted)
+        for k in self.keys:
+            lo, hi = self.interval[k]
+            verdict = "identifiable" if self.identifiable[k] else "NOT identifiable"
+            v = self.fitted[k]
+            lines.append(f"{k:<{width}}  {v:.5g} ± {self.uncertainty[k]:.2g}  95 % [{lo:.4g}, {hi:.4g}]  {verdict}")
+        for k, vals in self.local.items():
+            lines.append(f"{k:<{width}}  per window: {', '.join(f'{v:.5g}' for v in vals)}")
+        if self.bootstrap:
+            lines.append(f"bootstrap ({self.bootstrap['n']} refits) 95 % intervals:")
+            for k in self.keys:
+                lo, hi = self.bootstrap["interval"][k]
+                lines.append(f"  {k:<{width}}  [{lo:.4g}, {hi:.4g}]")
+        for (t0, t1), rms in zip(self.windows, self.signal_rms):
+            lines.append(f"rms misfit {t0:g}–{t1:g} s: " + ", ".join(f"{k} {v:.3g}" for k, v in rms.items()))
+        lines.append(f"chi2/dof {self.chi2_reduced:.3g}, {self.nfev} model runs, {self.seconds:.1f} s"
+                     + ("" if self.success else f" (not converged: {self.message})"))
+        return "\n".join(lines)
+
+
+# ---------------------------------------------------------------------------------------------
+# problem set-up
+
+
+@dataclass
+class _Problem:
+    base: list  # per window: the config at its operating point, simulation settings set
+    shared: list
+    local: list
+    p0: dict  # per key: starting value (local: per window)
+    cycles: list
+    tolerances: list
+    settle: float
+    opts: dict
+    weights: list = None
+    sizes: list = None
+    factors: list = None  # per window: WOB / reference WOB, applied to fitted friction torques
+
+
+    @property
+    def n_params(self):
+        return len(self.shared) + len(self.local) * len(self.cycles)
+
+    def changes(self, x, w):
+        out = {k: self.p0[k] * math.exp(float(x[i])) for i, k in enumerate(self.shared)}
+        off = len(self.shared) + w * len(self.local)
+        out.update({k: self.p0[k][w] * math.exp(float(x[off + j])) for j, k in enumerate(self.local)})
+        out = _assemble(out)
+        if self.factors is not None and self.factors[w] != 1.0:
+            f = self.factors[w]
+            for k in TORQUE_KEYS:
+                if k in out:
+                    out[k] = tuple(v * f for v in out[k]) if isinstance(out[k], tuple) else out[k] * f
+        return out
+
+    def at_reference(self, x, w=0):
+        """The fitted values at the reference brake force (window 0's), for reporting."""
+        saved, self.factors = self.factors, None
+        try:
+            return self.changes(x, w)
+        finally:
+            self.factors = saved
+
+    def simulate(self, x, w):
+        from ..simulate import simulate
+
+        sim = simulate(self.base[w].replace(self.changes(x, w)))
+        breaks = simulated_breakaways(sim, self.settle, self.tolerances[w], **self.opts)
+        if breaks.size < 2:
+            raise DataError("model", "the model does not stick-slip")
+        return sim, breaks
+
+    def residual(self, x):
+        out = []
+        for w, mc in enumerate(self.cycles):
+            try:
+                sim, breaks = self.simulate(x, w)
+                r = cycle_residuals(sim, breaks, mc, self.weights[w])
+            except StickSlipError:
+                r = np.full(self.sizes[w], PENALTY)
+            out.append(r)
+        return np.concatenate(out)
+
+
+def _windows_and_runs(ds, windows):
+    if windows is None or (isinstance(windows, tuple) and len(windows) == 2 and not isinstance(windows[0], tuple)):
+        windows = [windows]
+    windows = list(windows)
+    runs = list(ds) if isinstance(ds, (list, tuple)) else [ds] * len(windows)
+    if len(runs) != len(windows):
+        raise ConfigError("windows", f"{len(runs)} datasets for {len(windows)} windows")
+    return runs, [_check_window(w, np.asarray(r["time"].values, float)) for r, w in zip(runs, windows)]
+
+
+def _setup(runs, windows, base, shared, local, signals, settle, opts, stick_tolerance, cutoff, operating_point):
+    from .compare import _point_changes
+
+    cycles, cfgs, tols, factors = [], [], [], []
+    for ds, win in zip(runs, windows):
+        sig = check_signals(ds, signals)
+        cycles.append(measured_cycles(ds, win, sig, stick_tolerance=stick_tolerance, cutoff=cutoff, **opts))
+    wobs = [mc.wob for mc in cycles]
+    use_wob = operating_point and base.has("bit.wob") and "bit.wob" not in shared + local \
+        and all(math.isfinite(v) and v > 0 for v in wobs)
+    if use_wob:
+        base = base.replace({"bit.wob": wobs[0]})  # the reference: friction torques are at this force
+    for ds, mc in zip(runs, cycles):
+        tols.append(mc.tolerance)
+        dt = 1.0 / float(ds.attrs.get("sample_rate") or 1.0 / np.median(np.diff(ds["time"].values)))
+        cfg = base.replace({"simulation.duration": settle + 3.0 * float(np.max(mc.periods)) + 0.3,
+                            "simulation.output_step": dt})
+        if use_wob:  # brake friction = coefficient x the window's normal force
+            cfg = cfg.replace(_point_changes(base, "bit.wob", mc.wob, True))
+        cfgs.append(cfg)
+        factors.append(mc.wob / wobs[0] if use_wob else 1.0)
+    p0, names = {}, []
+    for k in shared + local:
+        v = base.get(k)
+        if isinstance(v, tuple) and k in shared and v and all(isinstance(e, float) and e > 0 for e in v):
+            for i, e in enumerate(v):  # a list key (friction.torques): one parameter per element
+                p0[f"{k}[{i}]"] = e
+                names.append(f"{k}[{i}]")
+            continue
+        if v is None or not (isinstance(v, float) and v > 0):
+            raise ConfigError(k, f"needs a positive number (or, shared, a list of them) as starting value, got {v!r}")
+        _check_effect(base, k, v)
+        p0[k] = v if k in shared else [v] * len(windows)
+        if k in shared:
+            names.append(k)
+    prob = _Problem(cfgs, names, local, p0, cycles, tols, settle, opts)
+    if base.get("friction.law") in ("coulomb", "table"):
+        prob.factors = factors
+    return prob, base
+
+
+def _assemble(values: dict) -> dict:
+    """``{"key[i]": v}`` entries gathered into ``{"key": (v0, v1, ...)}``; others unchanged."""
+    out, lists = {}, {}
+    for k, v in values.items():
+        if k.endswith("]") and "[" in k:
+            name, _, idx = k[:-1].partition("[")
+            lists.setdefault(name, {})[int(idx)] = v
+        else:
+            out[k] = v
+    out.update({k: tuple(d[i] for i in sorted(d)) for k, d in lists.items()})
+    return out
+
+
+# ---------------------------------------------------------------------------------------------
+# fit
+
+
+def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, settle=8.0, start=None,
+                    stick_tolerance=None, cutoff=None, min_stick=MIN_STICK, min_slip=MIN_SLIP, max_nfev=80,
+                    diff_step=3e-3, reweight=True, operating_point=True, curve_start=True,
+                    feature_start=True) -> OutputFit:
+    """Output-error fit of config keys on the raw channels of one or several windows.
+
+    Parameters
+    ----------
+    ds : xarray.Dataset or list of them
+        The measured run(s) (:func:`stickslip.read_measurement`); a list gives one run per window.
+    config : Config, dict or path
+        The model to start from (a Pavone law makes the friction follow each window's brake force).
+    fit : sequence of str or str
+        Keys shared by all windows (structure, friction coefficients).
+    windows : (t0, t1) or list of (t0, t1)
+        s; default the whole record.
+    local : sequence of str
+        Keys with one value per window (operating point, e.g. ``motor.voltage``).
+    signals : sequence of str, optional
+        Channels to compare (default :func:`~.cycles.default_signals`).
+    settle : float
+        Simulated transient before the first compared breakaway, s.
+    start : dict, optional
+        Starting values (SI or unit strings).
+    reweight : bool
+        Raise a signal's σ to its RMS misfit when the model cannot follow it (see module doc).
+    curve_start : bool
+        Start the friction keys not given in ``start`` from the first window's torque–speed curve
+        (:func:`~.identify.identify`'s friction stage, at the window's mean brake force).
+    feature_start : bool
+        Start the other shared keys from a fit of the first window's cycle features (period,
+        peak, mean speed, stick fraction: :func:`~.identify.identify`), which brings the model's
+        cycle close enough for the output-error fit not to lose its phase.
+    """
+    t_start = _time.perf_counter()
+    base = load_config(config)
+    shared = _check_fit_keys(base, fit)
+    local = [] if not local else _check_fit_keys(base, local)
+    for k in local:
+        if k in shared:
+            raise ConfigError("local", f"{k} is both shared and local")
+    if start:
+        for k in start:
+            if k not in shared + local:
+                raise ConfigError("start", f"{k} is not among the fitted keys")
+        base = base.replace({k: _as_si(k, v, base) for k, v in start.items()})
+    runs, windows = _windows_and_runs(ds, windows)
+    opts = {"min_stick": min_stick, "min_slip": min_slip}
+    if curve_start:
+        base = _curve_start(base, shared, set(start or ()), runs[0], windows[0], stick_tolerance, cutoff, opts)
+    if feature_start:
+        base = _feature_start(base, shared, runs[0], windows[0], stick_tolerance, cutoff, opts)
+    prob, base = _setup(runs, windows, base, shared, local, signals, float(settle), opts, stick_tolerance, cutoff,
+                        operating_point)
+    prob.weights = [dict.fromkeys(mc.signals, 1.0) for mc in prob.cycles]
+    prob.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles for mc in prob.cycles]
+    x0 = np.zeros(prob.n_params)
+    if np.all(prob.residual(x0) == PENALTY):
+        raise DataError("model", "the starting model does not stick-slip in any window: start closer to the rig")
+    res, nfev = _solve(prob, x0, max_nfev, diff_step)
+    for _ in range(REWEIGHT_PASSES):
+        changed = _reweight(prob, res.x) if reweight else False
+        res, n2 = _solve(prob, res.x, max_nfev, diff_step)  # a fresh trust region (and the new weights)
+        nfev += n2
+        if not changed:
+            break
+    out = _result(prob, res, windows, runs, base, nfev, _time.perf_counter() - t_start, opts, stick_tolerance,
+                  cutoff)
+    out._problem = (prob, diff_step)
+    return out
+
+
+def _curve_start(base, shared, given, ds, window, stick_tolerance, cutoff, opts):
+    from .identify import _friction_stage
+
+    keys = [k for k in shared if k.startswith("friction.") and k not in given]
+    if not keys or "bit_torque" not in ds:
+        return base
+    cfg = base
+    if "wob" in ds and base.has("bit.wob") and "bit.wob" not in shared:
+        from .compare import _channel_mean
+
+        wob, _ = _channel_mean(ds, "wob", window)
+        if math.isfinite(wob) and wob > 0:
+            cfg = base.replace({"bit.wob": wob})
+    from .metrics import stick_tolerance as _tol
+
+    tol = _tol(ds, window, cutoff=cutoff) if stick_tolerance is None else stick_tolerance
+    try:
+        vals, _sig, _curve = _friction_stage(cfg, keys, ds, window, {"stick_tolerance": tol, "cutoff": cutoff,
+                                                                       **opts}, 20)
+        return base.replace({k: v for k, v in vals.items() if _positive(v)})
+    except StickSlipError:
+        return base
+
+
+def _feature_start(base, shared, ds, window, stick_tolerance, cutoff, opts):
+    from .identify import identify
+
+    keys = [k for k in shared if not k.startswith("friction.")]
+    if not keys:
+        return base
+    n = len(keys)
+    feats = ("period", "bit_speed_max", "bit_speed_mean", "stick_fraction", "bit_speed_min")[:max(2, min(n, 5))]
+    try:
+        r = identify(ds, base, keys, window=window, features=feats, stick_tolerance=stick_tolerance, cutoff=cutoff,
+                     max_nfev=30, **opts)
+    except StickSlipError:
+        return base
+    sd = {k: r.uncertainty[k] / r.fitted[k] for k in keys}
+    # keys the features do not pin down (σ > 50 %) keep their starting value
+    return base.replace({k: r.fitted[k] for k in keys if math.isfinite(sd[k]) and sd[k] < 0.5})
+
+
+def _positive(v) -> bool:
+    if isinstance(v, tuple):
+        return bool(v) and all(isinstance(e, float) and e > 0 for e in v)
+    return isinstance(v, float) and v > 0
+
+
+def _solve(prob, x0, max_nfev, diff_step):
+    from scipy.optimize import least_squares
+
+    res = least_squares(prob.residual, x0, method="trf", diff_step=diff_step, max_nfev=max_nfev,
+                        xtol=1e-6, ftol=1e-8, x_scale=1.0)
+    return res, int(res.nfev) * (1 + x0.size)
+
+
+def signal_rms(sim, breaks, mc, weights=None) -> dict:
+    """Per signal: RMS difference model − measurement over the window's whole cycles (SI), with
+    the cycles re-synchronised as in the fit."""
+    from .cycles import residual_layout
+
+    w = weights or dict.fromkeys(mc.signals, 1.0)
+    r = cycle_residuals(sim, breaks, mc, w)
+    lab = residual_layout(mc)
+    return {s: float(np.sqrt(np.mean(r[lab == j] ** 2))) * mc.sigma[s] / w[s] for j, s in enumerate(mc.signals)}
+
+
+def _signal_chi2(prob, x):
+    """Per window, per signal: mean squared residual at the signal's noise σ (weights 1)."""
+    out = []
+    for w, mc in enumerate(prob.cycles):
+        try:
+            sim, breaks = prob.simulate(x, w)
+        except StickSlipError:
+            out.append({})
+            continue
+        out.append({s: (v / mc.sigma[s]) ** 2 for s, v in signal_rms(sim, breaks, mc, prob.weights[w]).items()})
+    return out
+
+
+def _reweight(prob, x) -> bool:
+    """Weights from scratch at ``x``: 1, or ``1/√χ²`` for a signal whose χ² per sample (at its
+    noise σ) exceeds :data:`REWEIGHT_CHI2`. True when a weight moved by more than 20 %."""
+    old = [dict(w) for w in prob.weights]
+    prob.weights = [dict.fromkeys(w, 1.0) for w in old]
+    changed = False
+    for w, chi in enumerate(_signal_chi2(prob, x)):
+        for s, c in chi.items():
+            new = 1.0 / math.sqrt(c) if math.isfinite(c) and c > REWEIGHT_CHI2 else 1.0
+            prob.weights[w][s] = new
+            changed |= abs(new / old[w][s] - 1.0) > 0.2
+    return changed
+
+
+def _row_weights(prob, r):
+    """``1/√τ`` per residual, τ the correlation time of its window's signal (see
+    :func:`~.cycles.correlation_time`): the covariance counts independent samples only."""
+    from .cycles import correlation_time, residual_layout
+
+    out, off = [], 0
+    for mc in prob.cycles:
+        lab = residual_layout(mc)
+        seg = r[off:off + lab.size]
+        w = np.ones(lab.size)
+        for j in range(len(mc.signals)):
+            sel = lab == j
+            w[sel] = 1.0 / math.sqrt(correlation_time(seg[sel]))
+        out.append(w)
+        off += lab.size
+    return np.concatenate(out)
+
+
+def _covariance(J, chi2, m, n):
+    dof = m - n
+    s2 = max(1.0, chi2 / dof) if dof > 0 else 1.0
+    _u, s, vt = np.linalg.svd(J, full_matrices=False)
+    tiny = s <= (s.max() if s.size else 0.0) * 1e-8
+    inv = np.where(tiny, np.inf, 1.0 / np.where(tiny, 1.0, s) ** 2)
+    with np.errstate(invalid="ignore"):
+        cov = (vt.T * np.where(np.isinf(inv), 0.0, inv)) @ vt * s2
+    sd = np.sqrt(np.abs(np.diag(cov)))
+    # a direction the data do not see makes every key mixed into it unbounded
+    for i in np.flatnonzero(tiny):
+        sd[np.abs(vt[i]) > 1e-3] = np.inf
+    with np.errstate(invalid="ignore", divide="ignore"):
+        corr = cov / np.outer(sd, sd)
+    return sd, corr, s2
+
+
+def _result(prob, res, windows, runs, base, nfev, seconds, opts, stick_tolerance, cutoff):
+    x = res.x
+    chi2 = float(np.sum(res.fun**2))
+    m, n = res.fun.size, x.size
+    rows = _row_weights(prob, res.fun)
+    sd, corr, _s2 = _covariance(res.jac * rows[:, None], float(np.sum((res.fun * rows) ** 2)), float(np.sum(rows**2)), n)
+    fitted, unc, interval, ident = {}, {}, {}, {}
+    for i, k in enumerate(prob.shared):
+        v = prob.p0[k] * math.exp(x[i])
+        fitted[k], unc[k] = v, v * sd[i] if math.isfinite(sd[i]) else math.inf
+        interval[k] = (v * math.exp(-Z95 * sd[i]), v * math.exp(Z95 * sd[i])) if math.isfinite(sd[i]) \
+            else (0.0, math.inf)
+        ident[k] = bool(math.isfinite(sd[i]) and sd[i] < IDENTIFIABLE_SIGMA)
+    local = {k: [prob.changes(x, w)[k] for w in range(len(windows))] for k in prob.local}
+    cfgs = [prob.base[w].replace(prob.changes(x, w)) for w in range(len(windows))]
+    sims, brks = zip(*[prob.simulate(x, w) for w in range(len(windows))])
+    rms = [signal_rms(sims[w], brks[w], mc, prob.weights[w]) for w, mc in enumerate(prob.cycles)]
+    final = base.replace({**_assemble(fitted), **{k: v[0] for k, v in local.items()},
+                          **({"bit.wob": cfgs[0].get("bit.wob")} if base.has("bit.wob") else {})})
+    quality = [data_quality(r, w, stick_tolerance=mc.tolerance, cutoff=cutoff, **opts)
+               for r, w, mc in zip(runs, windows, prob.cycles)]
+    sigma = [{s: mc.sigma[s] / prob.weights[w][s] for s in mc.signals} for w, mc in enumerate(prob.cycles)]
+    return OutputFit(final, fitted, unc, interval, ident, corr[: len(prob.shared), : len(prob.shared)],
+                     tuple(prob.shared), local, list(windows), prob.cycles, cfgs, list(sims), list(brks), rms,
+                     sigma, chi2 / max(m - n, 1), bool(res.success), str(res.message), nfev, seconds, quality,
+                     prob.settle)
+
+
+# ---------------------------------------------------------------------------------------------
+# parametric bootstrap
+
+
+def bootstrap(result: OutputFit, n=20, *, seed=0, max_nfev=30) -> dict:
+    """Parametric bootstrap: refit ``n`` times on the fitted model's predictions plus Gaussian
+    noise of each signal's σ (the final, possibly reweighted one) at the measured samples.
+
+    Returns (and stores in ``result.bootstrap``) ``{"n", "samples": {key: array}, "interval":
+    {key: (2.5 %, 97.5 %)}, "std": {key: float}}``.
+    """
+    import copy
+
+    prob, diff_step = result._problem
+    x_hat = np.array([math.log(result.fitted[k] / prob.p0[k]) for k in prob.shared]
+                     + [math.log(result.local[k][w] / prob.p0[k][w]) for w in range(len(prob.cycles))
+                        for k in prob.local])
+    rng = np.random.default_rng(seed)
+    clean = [_predicted(prob, x_hat, w) for w in range(len(prob.cycles))]
+    draws = []
+    for _ in range(int(n)):
+        p = copy.copy(prob)
+        p.cycles = [_noisy(mc, pred, result.sigma[w], rng) for w, (mc, pred) in enumerate(zip(prob.cycles, clean))]
+        res, _ = _solve(p, x_hat, max_nfev, diff_step)
+        draws.append(res.x[: len(prob.shared)])
+    draws = np.array(draws)
+    samples = {k: prob.p0[k] * np.exp(draws[:, i]) for i, k in enumerate(prob.shared)}
+    out = {"n": int(n), "samples": samples,
+           "interval": {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5))) for k, v in samples.items()},
+           "std": {k: float(np.std(v, ddof=1)) for k, v in samples.items()}}
+    result.bootstrap = out
+    return out
+
+
+def _predicted(prob, x, w):
+    """The fitted model's readings at the measured samples of window ``w`` (and its period)."""
+    sim, breaks = prob.simulate(x, w)
+    mc = prob.cycles[w]
+    t = np.asarray(sim["time"].values, float)
+    values = {s: [np.interp(breaks[0] + tau, t, np.asarray(sim[s].values, float)) for tau in mc.tau[s]]
+              for s in mc.signals}
+    return values, breaks[1] - breaks[0]
+
+
+def _noisy(mc, pred, sigma, rng):
+    import copy
+
+    values, period = pred
+    out = copy.copy(mc)
+    out.values = {s: [v + rng.normal(0.0, sigma[s], v.size) for v in values[s]] for s in mc.signals}
+    if mc.n_cycles > 1:
+        out.periods = period + rng.normal(0.0, float(np.std(mc.periods, ddof=1)), mc.n_cycles)
+    return out
