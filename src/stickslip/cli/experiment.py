@@ -5,6 +5,7 @@
                                   [--window T0:T1] -o FITTED.toml [--plot PNG]
     stickslip experiment compare FILE [FILE ...] --channels MAP.toml --model CONFIG.toml --vary KEY
                                  [--windows SECONDS | --values V1,V2,...] [-o FILE.nc] [--plot PNG]
+    stickslip experiment validate FITTED.toml --data FILE --channels MAP.toml --window T0:T1 [--plot PNG]
 
 Speeds are printed in rpm, torques in N·m; the fitted TOML holds SI floats for the fitted keys.
 """
@@ -31,7 +32,9 @@ _EPILOG = """examples:
 def _measurement_options(p, window=True):
     p.add_argument("--channels", required=True, metavar="MAP.toml", help="channel map of the file(s)")
     if window:
-        p.add_argument("--window", metavar="T0:T1", help="time window in seconds (default: the whole record)")
+        p.add_argument("--window", metavar="T0:T1", action="append",
+                       help="time window in seconds (default: the whole record); identify --method output-error "
+                            "takes it repeatedly, to fit several windows jointly")
     p.add_argument("--stick-tolerance", metavar="SPEED",
                    help="stuck when |bit speed| <= this, e.g. '4 rpm' (default: max(4 rpm, 5 x noise))")
     p.add_argument("--cutoff", type=float, metavar="HZ", help="zero-phase low-pass of the signals first (Hz)")
@@ -72,7 +75,28 @@ def register(sub):
                    help="simulated transient discarded before the comparison (default 3 s)")
     i.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a model value (repeatable)")
     i.add_argument("--plot", metavar="PNG", help="write the overlay figure (measured vs fitted model)")
+    i.add_argument("--method", choices=("features", "output-error"), default="features",
+                   help="'features': friction from the torque-speed curve, structure from cycle features (default); "
+                        "'output-error': all keys jointly on the raw channels, re-synchronised at each breakaway")
+    i.add_argument("--signals", metavar="S,S,...", help="output-error: channels compared (default: encoder angles "
+                   "or speeds, bit torque, current, as recorded)")
+    i.add_argument("--local", metavar="KEY,KEY,...", help="output-error: keys with one value per window "
+                   "(operating point, e.g. motor.voltage)")
+    i.add_argument("--bootstrap", type=int, default=0, metavar="N",
+                   help="output-error: parametric-bootstrap intervals from N refits")
     i.set_defaults(func=run_identify)
+
+    v = esub.add_parser("validate", help="predict a measured window with a fitted model and report the errors",
+                        description="Simulate a fitted model at a measured window's operating point (its mean brake "
+                                    "force) and compare period, peak, mean, stick fraction, the mean cycle and the raw "
+                                    "signals with the measurement.")
+    v.add_argument("fitted", metavar="FITTED.toml", help="fitted model config (from `experiment identify`)")
+    v.add_argument("--data", required=True, metavar="FILE", help="measured file (.mat, .csv, .tdms)")
+    _measurement_options(v)
+    v.add_argument("--signals", metavar="S,S,...", help="channels compared cycle by cycle")
+    v.add_argument("--settle", type=float, default=8.0, metavar="SECONDS", help="simulated transient (default 8 s)")
+    v.add_argument("--plot", metavar="PNG", help="write the measured vs predicted figure")
+    v.set_defaults(func=run_validate)
 
     c = esub.add_parser("compare", help="experimental vs numerical bifurcation diagram",
                         description="Build the experimental bifurcation diagram (one point per file, or per window of "
@@ -124,7 +148,7 @@ def run_analyze(args) -> int:
     )
 
     ds = _read(args.file, args.channels)
-    window = parse_window(args.window)
+    window = _one_window(args.window)
     opts = {"stick_tolerance": args.stick_tolerance, "cutoff": args.cutoff}
     m = measured_metrics(ds, window, **opts)
     tol = prepare(ds, window, **opts).tolerance
@@ -174,9 +198,16 @@ def run_identify(args) -> int:
     changes = parse_sets(args.set)
     if changes:
         cfg = cfg.replace(changes)
+    if args.method == "output-error":
+        return _run_output_error(args, ds, cfg)
+    for opt in ("signals", "local"):
+        if getattr(args, opt):
+            raise ConfigError(f"--{opt}", "is an option of --method output-error")
+    if args.bootstrap:
+        raise ConfigError("--bootstrap", "is an option of --method output-error")
     features = DEFAULT_FEATURES if args.features is None else [f.strip() for f in args.features.split(",") if f.strip()]
     start = parse_sets(args.start)
-    window = parse_window(args.window)
+    window = _one_window(args.window)
     result = identify(ds, cfg, args.fit, window=window, features=features, waveform=args.waveform,
                       stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, settle=args.settle,
                       start=start or None)
@@ -193,6 +224,80 @@ def run_identify(args) -> int:
 
         _agg()
         print(f"wrote {save_figure(plot_identification(result), args.plot)}")
+    return 0
+
+
+def _one_window(windows):
+    if not windows:
+        return None
+    if len(windows) > 1:
+        raise ConfigError("--window", "give one window here (several windows: identify --method output-error)")
+    return parse_window(windows[0])
+
+
+def _run_output_error(args, ds, cfg):
+    from ..experiment.oefit import bootstrap, identify_output
+
+    if args.features or args.waveform:
+        raise ConfigError("--features" if args.features else "--waveform", "is an option of --method features")
+    if args.bootstrap < 0:
+        raise ConfigError("--bootstrap", f"must be a non-negative number of refits, got {args.bootstrap}")
+    windows = [parse_window(w) for w in args.window] if args.window else [None]
+    local = [k.strip() for k in args.local.split(",") if k.strip()] if args.local else ()
+    result = identify_output(ds, cfg, args.fit, windows=windows, local=local, signals=args.signals,
+                             settle=args.settle, start=parse_sets(args.start) or None,
+                             stick_tolerance=args.stick_tolerance, cutoff=args.cutoff)
+    if args.bootstrap:
+        bootstrap(result, args.bootstrap)
+    print(result.summary())
+    _write_output_fit(result, args)
+    print(f"wrote {args.output}")
+    if args.plot:
+        from ..plotting.experiment import plot_output_fit, save_figure
+
+        _agg()
+        print(f"wrote {save_figure(plot_output_fit(result), args.plot)}")
+    return 0
+
+
+def _write_output_fit(result, args):
+    from pathlib import Path
+
+    wins = ", ".join(f"{a:g}-{b:g} s" for a, b in result.windows)
+    lines = [f"# Fitted by `stickslip experiment identify --method output-error` from {args.file}, windows {wins},",
+             f"# starting from {args.model}. Key = value +- 1 sigma, 95 % interval, verdict:"]
+    for k in result.keys:
+        lo, hi = result.interval[k]
+        lines.append(f"#   {k} = {result.fitted[k]:.6g} +- {result.uncertainty[k]:.3g}  [{lo:.4g}, {hi:.4g}]  "
+                     f"{'identifiable' if result.identifiable[k] else 'NOT identifiable'}")
+    for k, vals in result.local.items():
+        lines.append(f"#   {k} per window: {', '.join(f'{v:.6g}' for v in vals)} (the first is below)")
+    for (a, b), mc in zip(result.windows, result.cycles):
+        if math.isfinite(mc.wob):
+            lines.append(f"#   window {a:g}-{b:g} s: mean brake force {mc.wob:.6g} N, {mc.n_cycles} whole cycles")
+    lines.append(f"# chi2/dof {result.chi2_reduced:.4g}; bit.wob below is the first window's; friction follows "
+                 "the brake force (`experiment validate`).")
+    path = Path(args.output)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text("\n".join(lines) + "\n\n" + result.config.to_toml(), encoding="utf-8")
+
+
+def run_validate(args) -> int:
+    from .. import load_config
+    from ..experiment.validate import validate
+
+    cfg = load_config(args.fitted)
+    ds = _read(args.data, args.channels)
+    window = _one_window(args.window)
+    result = validate(cfg, ds, window, signals=args.signals, settle=args.settle,
+                      stick_tolerance=args.stick_tolerance, cutoff=args.cutoff)
+    print(f"model {args.fitted}, data {args.data}")
+    print(result.summary())
+    if args.plot:
+        from ..plotting.experiment import plot_validation, save_figure
+
+        _agg()
+        print(f"wrote {save_figure(plot_validation(result), args.plot)}")
     return 0
 
 

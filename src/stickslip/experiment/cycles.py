@@ -31,7 +31,7 @@ __all__ = ["SIGNALS", "ANGLES", "MeasuredCycles", "measured_cycles", "noise_sigm
 SIGNALS = ("bit_angle", "top_angle", "bit_torque", "surface_torque", "current", "bit_speed", "top_speed")
 ANGLES = ("bit_angle", "top_angle")
 #: signals that jump at a stick or slip transition (friction torque): their samples within about
-#: one sample of a simulated transition are tapered out (weight 0 at 0.5 sample, 1 beyond 1.5), so
+#: one sample of a simulated transition are tapered out (weight 0 within 1 sample, 1 beyond 2), so
 #: the residual stays continuous in the parameters when a transition crosses a sample
 JUMPING = ("bit_torque",)
 _SMOOTH = 21
@@ -183,8 +183,10 @@ def simulated_breakaways(sim, settle, tol, *, min_stick=MIN_STICK, min_slip=MIN_
 def cycle_residuals(sim, breaks_sim, mc: MeasuredCycles, weights=None) -> np.ndarray:
     """Residuals of every measured cycle against the simulation re-synchronised at its breakaway.
 
-    Each measured cycle is set against the simulation from its first steady breakaway
-    ``breaks_sim[0]`` on: ``(sim(tb_sim + τ + δ_i) − meas(τ)) / σ_signal`` at the valid measured
+    Measured cycle i is set against the model's cycle i after its transient, from its breakaway
+    ``breaks_sim[i]`` on (so a model whose cycles differ from one another, e.g. alternate, is seen
+    as such; with fewer simulated cycles they are reused in turn):
+    ``(sim(tb_sim + τ + δ_i) − meas(τ)) / σ_signal`` at the valid measured
     samples, angles as increments (each cycle's mean difference removed). ``δ_i`` re-synchronises
     cycle i: the measured breakaway time is read off a noisy speed, so it is refined by the
     weighted least-squares time shift of all the cycle's signals (Gauss–Newton, at most
@@ -194,13 +196,16 @@ def cycle_residuals(sim, breaks_sim, mc: MeasuredCycles, weights=None) -> np.nda
     """
     t = np.asarray(sim["time"].values, float)
     dt = float(np.median(np.diff(t)))
-    t0 = breaks_sim[0]
+    n_sim = max(len(breaks_sim) - 1, 1)
     sims = {name: np.asarray(sim[name].values, float) for name in mc.signals}
     rates = {name: np.gradient(v, t) for name, v in sims.items()}
     events = transitions(sim)
     scale = {name: (1.0 if weights is None else weights.get(name, 1.0)) / mc.sigma[name] for name in mc.signals}
-    per_cycle = []
+    per_cycle, t_sim = [], np.empty(mc.n_cycles)
     for i in range(mc.n_cycles):
+        k = i % n_sim  # measured cycle i against the model's cycle i after its transient
+        t0 = breaks_sim[k]
+        t_sim[i] = breaks_sim[k + 1] - t0 if k + 1 < len(breaks_sim) else math.inf
         shift = 0.0
         for _ in range(SHIFT_PASSES):
             d, g = _cycle_diff(t, t0 + shift, sims, rates, scale, mc, i, events)
@@ -210,7 +215,6 @@ def cycle_residuals(sim, breaks_sim, mc: MeasuredCycles, weights=None) -> np.nda
             shift = float(np.clip(shift - float(d @ g) / gg, -MAX_SHIFT * dt, MAX_SHIFT * dt))
         d, _ = _cycle_diff(t, t0 + shift, sims, rates, scale, mc, i, events)
         per_cycle.append(d)
-    t_sim = breaks_sim[1] - breaks_sim[0]
     sig_t = max(float(np.std(mc.periods, ddof=1)) if mc.n_cycles > 1 else 0.0, dt)
     return np.concatenate(per_cycle + [(t_sim - mc.periods) / sig_t])
 
@@ -239,7 +243,7 @@ def _taper(times, events, dt):
     d = np.abs(times - events[k])
     if events.size > 1:
         d = np.minimum(d, np.abs(times - events[k - 1]))
-    return np.clip(d / dt - 0.5, 0.0, 1.0)
+    return np.clip(d / dt - 1.0, 0.0, 1.0)
 
 
 def _cycle_diff(t, start, sims, rates, scale, mc, i, events):

@@ -23,9 +23,11 @@ cycle of every window:
 
 Uncertainty: the quick estimate ``cov = s² (JᵀJ)⁻¹`` (``s² = max(1, χ²/dof)``); correlations;
 95 % intervals ``value · exp(±1.96 σ_log)``; a key is **identifiable** when its 95 % interval is
-finite and within a factor 1.5 of the value (σ_log < 0.2) — a key that changes nothing has an
-unbounded interval. :func:`bootstrap` gives parametric-bootstrap intervals (refits on the fitted
-model's predictions plus noise of the estimated σ).
+finite and within a factor 1.5 of the value (σ_log < 0.2), when halving or doubling it alone raises
+χ² by more than the 95 % χ²₁ quantile (a profile check that finite-difference noise cannot fool)
+and when it is not at the search bound (a factor 20 from its start) — a key that changes nothing
+fails and gets an unbounded interval. :func:`bootstrap` gives parametric-bootstrap intervals (refits on records resimulated
+from the fitted model through the measurement chain: encoder counts, noise of the estimated σ).
 """
 
 from __future__ import annotations
@@ -48,6 +50,12 @@ PENALTY = 1e3
 IDENTIFIABLE_SIGMA = 0.2  # largest σ of log(value) of an identifiable key
 REWEIGHT_CHI2 = 4.0
 REWEIGHT_PASSES = 3
+#: fitted log-parameters stay within ±BOUND of the start (a factor 20)
+BOUND = math.log(20.0)
+#: simulated output samples per measured sample (the model is interpolated at the measured times)
+OVERSAMPLE = int(__import__("os").environ.get("SS_OVERSAMPLE", "1"))
+PROFILE_STEP = math.log(2.0)
+CHI2_95 = 3.841458820694124
 TORQUE_KEYS = ("friction.static_torque", "friction.dynamic_torque", "friction.torques")
 Z95 = 1.959963984540054
 
@@ -79,6 +87,7 @@ class OutputFit:
     quality: list = field(repr=False)
     settle: float = 3.0
     bootstrap: dict = field(default_factory=dict)
+    measured: list = field(default_factory=list, repr=False)
     _problem: object = field(default=None, repr=False)
 
     def __str__(self):
@@ -201,8 +210,8 @@ def _setup(runs, windows, base, shared, local, signals, settle, opts, stick_tole
     for ds, mc in zip(runs, cycles):
         tols.append(mc.tolerance)
         dt = 1.0 / float(ds.attrs.get("sample_rate") or 1.0 / np.median(np.diff(ds["time"].values)))
-        cfg = base.replace({"simulation.duration": settle + 3.0 * float(np.max(mc.periods)) + 0.3,
-                            "simulation.output_step": dt})
+        cfg = base.replace({"simulation.duration": settle + (mc.n_cycles + 2) * 1.3 * float(np.max(mc.periods)) + 0.3,
+                            "simulation.output_step": dt / OVERSAMPLE})
         if use_wob:  # brake friction = coefficient x the window's normal force
             cfg = cfg.replace(_point_changes(base, "bit.wob", mc.wob, True))
         cfgs.append(cfg)
@@ -295,7 +304,7 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
     if curve_start:
         base = _curve_start(base, shared, set(start or ()), runs[0], windows[0], stick_tolerance, cutoff, opts)
     if feature_start:
-        base = _feature_start(base, shared, runs[0], windows[0], stick_tolerance, cutoff, opts)
+        base = _feature_start(base, shared + list(local), runs[0], windows[0], stick_tolerance, cutoff, opts)
     prob, base = _setup(runs, windows, base, shared, local, signals, float(settle), opts, stick_tolerance, cutoff,
                         operating_point)
     prob.weights = [dict.fromkeys(mc.signals, 1.0) for mc in prob.cycles]
@@ -313,6 +322,7 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
     out = _result(prob, res, windows, runs, base, nfev, _time.perf_counter() - t_start, opts, stick_tolerance,
                   cutoff)
     out._problem = (prob, diff_step)
+    out.measured = list(runs)
     return out
 
 
@@ -367,9 +377,25 @@ def _positive(v) -> bool:
 def _solve(prob, x0, max_nfev, diff_step):
     from scipy.optimize import least_squares
 
+    x0 = np.clip(x0, -BOUND + 1e-9, BOUND - 1e-9)
     res = least_squares(prob.residual, x0, method="trf", diff_step=diff_step, max_nfev=max_nfev,
-                        xtol=1e-6, ftol=1e-8, x_scale=1.0)
+                        xtol=1e-6, ftol=1e-8, x_scale=1.0, bounds=(-BOUND, BOUND))
     return res, int(res.nfev) * (1 + x0.size)
+
+
+def _profile_effect(prob, x, rows, s2):
+    """Per parameter: does a factor-2 change either way (the others held) raise the cost by more
+    than the 95 % χ²₁ quantile (3.84 s²)? A key the data do not see fails (not identifiable)."""
+    base = float(np.sum((prob.residual(x) * rows) ** 2))
+    out = []
+    for i in range(x.size):
+        rises = []
+        for step in (-PROFILE_STEP, PROFILE_STEP):
+            xi = x.copy()
+            xi[i] += step
+            rises.append(float(np.sum((prob.residual(xi) * rows) ** 2)) - base)
+        out.append(min(rises) > CHI2_95 * s2)
+    return out
 
 
 def signal_rms(sim, breaks, mc, weights=None) -> dict:
@@ -437,9 +463,12 @@ def _covariance(J, chi2, m, n):
     with np.errstate(invalid="ignore"):
         cov = (vt.T * np.where(np.isinf(inv), 0.0, inv)) @ vt * s2
     sd = np.sqrt(np.abs(np.diag(cov)))
-    # a direction the data do not see makes every key mixed into it unbounded
+    # a key the data do not see (no effect), or the main part of a direction they do not see, is
+    # unbounded
+    norms = np.linalg.norm(J, axis=0)
+    sd[norms <= norms.max() * 1e-8] = np.inf
     for i in np.flatnonzero(tiny):
-        sd[np.abs(vt[i]) > 1e-3] = np.inf
+        sd[np.abs(vt[i]) > 0.5] = np.inf
     with np.errstate(invalid="ignore", divide="ignore"):
         corr = cov / np.outer(sd, sd)
     return sd, corr, s2
@@ -450,14 +479,18 @@ def _result(prob, res, windows, runs, base, nfev, seconds, opts, stick_tolerance
     chi2 = float(np.sum(res.fun**2))
     m, n = res.fun.size, x.size
     rows = _row_weights(prob, res.fun)
-    sd, corr, _s2 = _covariance(res.jac * rows[:, None], float(np.sum((res.fun * rows) ** 2)), float(np.sum(rows**2)), n)
+    sd, corr, s2 = _covariance(res.jac * rows[:, None], float(np.sum((res.fun * rows) ** 2)), float(np.sum(rows**2)), n)
+    seen = _profile_effect(prob, x, rows, s2)
+    at_bound = np.abs(x) >= BOUND - 1e-6
     fitted, unc, interval, ident = {}, {}, {}, {}
     for i, k in enumerate(prob.shared):
         v = prob.p0[k] * math.exp(x[i])
         fitted[k], unc[k] = v, v * sd[i] if math.isfinite(sd[i]) else math.inf
         interval[k] = (v * math.exp(-Z95 * sd[i]), v * math.exp(Z95 * sd[i])) if math.isfinite(sd[i]) \
             else (0.0, math.inf)
-        ident[k] = bool(math.isfinite(sd[i]) and sd[i] < IDENTIFIABLE_SIGMA)
+        ident[k] = bool(math.isfinite(sd[i]) and sd[i] < IDENTIFIABLE_SIGMA and seen[i] and not at_bound[i])
+        if not ident[k] and not (seen[i] and not at_bound[i]):
+            interval[k] = (0.0, math.inf)  # the data do not bound it
     local = {k: [prob.changes(x, w)[k] for w in range(len(windows))] for k in prob.local}
     cfgs = [prob.base[w].replace(prob.changes(x, w)) for w in range(len(windows))]
     sims, brks = zip(*[prob.simulate(x, w) for w in range(len(windows))])
@@ -477,12 +510,19 @@ def _result(prob, res, windows, runs, base, nfev, seconds, opts, stick_tolerance
 # parametric bootstrap
 
 
-def bootstrap(result: OutputFit, n=20, *, seed=0, max_nfev=30) -> dict:
-    """Parametric bootstrap: refit ``n`` times on the fitted model's predictions plus Gaussian
-    noise of each signal's σ (the final, possibly reweighted one) at the measured samples.
+def bootstrap(result: OutputFit, n=20, *, seed=0, max_nfev=40) -> dict:
+    """Parametric bootstrap: refit ``n`` times on records resimulated from the fitted model.
+
+    Each replicate simulates every window with the fitted values at its operating point and passes
+    it through the measurement chain of :func:`~.synthetic.synthesize` — encoder quantisation at
+    the record's resolution, Gaussian speed and torque noise of the σ estimated from the record —,
+    finds the breakaways again and refits from the estimate. So the spread includes what the noise
+    does to the breakaway times and the counts, not only white noise on the samples.
 
     Returns (and stores in ``result.bootstrap``) ``{"n", "samples": {key: array}, "interval":
-    {key: (2.5 %, 97.5 %)}, "std": {key: float}}``.
+    {key: (lo, hi)}, "percentile", "bias", "std"}``: ``interval`` is the basic (reverse-percentile)
+    95 % interval — the refits' 2.5–97.5 % offsets from the estimate, reflected about it, so a bias
+    of the method (the refits' mean offset, ``bias``) is taken out —; ``percentile`` the plain one.
     """
     import copy
 
@@ -490,39 +530,50 @@ def bootstrap(result: OutputFit, n=20, *, seed=0, max_nfev=30) -> dict:
     x_hat = np.array([math.log(result.fitted[k] / prob.p0[k]) for k in prob.shared]
                      + [math.log(result.local[k][w] / prob.p0[k][w]) for w in range(len(prob.cycles))
                         for k in prob.local])
-    rng = np.random.default_rng(seed)
-    clean = [_predicted(prob, x_hat, w) for w in range(len(prob.cycles))]
     draws = []
-    for _ in range(int(n)):
+    for b in range(int(n)):
         p = copy.copy(prob)
-        p.cycles = [_noisy(mc, pred, result.sigma[w], rng) for w, (mc, pred) in enumerate(zip(prob.cycles, clean))]
+        p.cycles = [_resimulated(prob, x_hat, w, result.measured[w], seed * 1000 + b * 10 + w)
+                    for w in range(len(prob.cycles))]
+        p.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles for mc in p.cycles]
         res, _ = _solve(p, x_hat, max_nfev, diff_step)
         draws.append(res.x[: len(prob.shared)])
     draws = np.array(draws)
     samples = {k: prob.p0[k] * np.exp(draws[:, i]) for i, k in enumerate(prob.shared)}
-    out = {"n": int(n), "samples": samples,
-           "interval": {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5))) for k, v in samples.items()},
+    interval, bias = {}, {}
+    for i, k in enumerate(prob.shared):
+        lo, hi = np.percentile(draws[:, i], [2.5, 97.5])
+        xk = x_hat[i]
+        # basic (reverse-percentile) interval: the refits' offset from the estimate, the other way
+        interval[k] = (prob.p0[k] * math.exp(2 * xk - hi), prob.p0[k] * math.exp(2 * xk - lo))
+        bias[k] = float(result.fitted[k] * (math.exp(float(np.mean(draws[:, i])) - xk) - 1.0))
+    out = {"n": int(n), "samples": samples, "interval": interval, "bias": bias,
+           "percentile": {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5))) for k, v in samples.items()},
            "std": {k: float(np.std(v, ddof=1)) for k, v in samples.items()}}
     result.bootstrap = out
     return out
 
 
-def _predicted(prob, x, w):
-    """The fitted model's readings at the measured samples of window ``w`` (and its period)."""
-    sim, breaks = prob.simulate(x, w)
+def _resimulated(prob, x, w, ds, seed):
+    """Window ``w`` resimulated with parameters ``x`` and measured again (see :func:`bootstrap`)."""
+    from ..simulate import simulate
+    from .cycles import noise_sigma
+    from .metrics import _valid_values, _window_mask
+    from .synthetic import synthesize
+
     mc = prob.cycles[w]
-    t = np.asarray(sim["time"].values, float)
-    values = {s: [np.interp(breaks[0] + tau, t, np.asarray(sim[s].values, float)) for tau in mc.tau[s]]
-              for s in mc.signals}
-    return values, breaks[1] - breaks[0]
-
-
-def _noisy(mc, pred, sigma, rng):
-    import copy
-
-    values, period = pred
-    out = copy.copy(mc)
-    out.values = {s: [v + rng.normal(0.0, sigma[s], v.size) for v in values[s]] for s in mc.signals}
-    if mc.n_cycles > 1:
-        out.periods = period + rng.normal(0.0, float(np.std(mc.periods, ddof=1)), mc.n_cycles)
-    return out
+    t0, t1 = mc.window
+    cfg = prob.base[w].replace(prob.changes(x, w))
+    settle = prob.settle
+    sim = simulate(cfg.replace({"simulation.duration": settle + (t1 - t0) + 0.01}))
+    sim = sim.assign_coords(time=sim["time"].values - settle + t0)
+    t = np.asarray(ds["time"].values, float)
+    sel = _window_mask(t, mc.window)
+    noise = {}
+    for name, arg in (("bit_speed", "speed_noise"), ("bit_torque", "torque_noise")):
+        noise[arg] = float(noise_sigma(_valid_values(ds, name)[sel])) if name in ds else 0.0
+    cpr = next((ds[a].attrs.get("counts_per_rev") for a in ("bit_angle", "top_angle") if a in ds), None)
+    fs = float(ds.attrs.get("sample_rate") or 1.0 / np.median(np.diff(t)))
+    syn = synthesize(sim, sample_rate=fs, counts_per_rev=int(cpr) if cpr else None, wob=mc.wob if
+                     math.isfinite(mc.wob) else None, seed=seed, **noise)
+    return measured_cycles(syn, mc.window, mc.signals, stick_tolerance=mc.tolerance, **prob.opts)

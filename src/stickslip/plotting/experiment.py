@@ -11,7 +11,8 @@ from pathlib import Path
 
 from ..units import RPM_PER_RAD_S as RPM
 
-__all__ = ["plot_analysis", "plot_bifurcation_comparison", "plot_identification", "save_figure"]
+__all__ = ["plot_analysis", "plot_bifurcation_comparison", "plot_identification", "plot_output_fit",
+           "plot_validation", "save_figure"]
 
 
 def save_figure(fig, path, dpi=120) -> Path:
@@ -321,4 +322,97 @@ def plot_bifurcation_comparison(exp, num=None, *, comparison=None, ax=None, titl
     a1.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     for a in (a0, a1):
         a.grid(alpha=0.3)
+    return fig
+
+
+def _resynchronised(ax, ds, sim, t_breaks, sim_breaks, name, scale, n, label_model):
+    """Measured ``name`` over ``n`` cycles from a breakaway, and the model restarted at each one."""
+    import numpy as np
+
+    tm = ds.time.values
+    t0 = t_breaks[0]
+    end = t_breaks[min(n, len(t_breaks) - 1)] if len(t_breaks) > 1 else t0 + 1.0
+    sel = (tm >= t0) & (tm <= end)
+    ax.plot(tm[sel] - t0, ds[name].values[sel] * scale, color="k", lw=1.2, label=f"measured {name}")
+    ts, vs = sim.time.values, sim[name].values * scale
+    for i, tb in enumerate(t_breaks[:n]):
+        tn = t_breaks[i + 1] if i + 1 < len(t_breaks) else tb + (end - t0) / n
+        tau = np.linspace(0.0, tn - tb, 200)
+        sb = sim_breaks[i % max(len(sim_breaks) - 1, 1)]
+        ax.plot(tb - t0 + tau, np.interp(sb + tau, ts, vs), color="C3", lw=1.2,
+                label=label_model if i == 0 else None)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="upper right", fontsize=7)
+
+
+def _mean_cycles(ax, mcyc, pcyc, label):
+    ph = mcyc["phase"]
+    ax.fill_between(ph, (mcyc["waveform"] - mcyc["waveform_std"]) * RPM,
+                    (mcyc["waveform"] + mcyc["waveform_std"]) * RPM, color="0.8", label="measured ± cycle std")
+    ax.plot(ph, mcyc["waveform"] * RPM, color="k", lw=1.5, label=f"measured mean cycle ({mcyc['n_cycles']})")
+    if pcyc["n_cycles"]:
+        ax.plot(pcyc["phase"], pcyc["waveform"] * RPM, color="C3", lw=1.5, label=label)
+    ax.set_xlabel("phase in the cycle (0 = breakaway)")
+    ax.set_ylabel("bit speed (rpm)")
+    ax.legend(loc="upper left", fontsize=7)
+    ax.grid(alpha=0.3)
+
+
+def plot_output_fit(result, *, ax=None, cycles=4, title=None):
+    """An output-error fit (:func:`stickslip.experiment.oefit.identify_output`), first window: bit
+    speed and bit torque over a few cycles with the model re-synchronised at each breakaway, and
+    the mean cycle."""
+    import numpy as np
+
+    from ..experiment.metrics import cycle_features
+
+    fig, (a0, a1, a2) = _axes(ax, [["A", "A"], ["B", "C"]], (11, 7.5))
+    ds, mc, sim = result.measured[0], result.cycles[0], result.simulations[0]
+    sb = result.sim_breaks[0]
+    _resynchronised(a0, ds, sim, mc.breaks, sb, "bit_speed", RPM, cycles, "model, restarted at each breakaway")
+    a0.set_ylabel("bit speed (rpm)")
+    a0.set_xlabel("time from a breakaway (s)")
+    t0, t1 = result.windows[0]
+    a0.set_title(title or f"Output-error fit, window {t0:g}–{t1:g} s ({len(result.windows)} window(s) jointly, "
+                          f"χ²/dof {result.chi2_reduced:.3g})", fontsize=10)
+    if "bit_torque" in ds:
+        _resynchronised(a1, ds, sim, mc.breaks, sb, "bit_torque", 1.0, cycles, "model")
+        a1.set_ylabel("torque on bit (N·m)")
+        a1.set_xlabel("time from a breakaway (s)")
+    opts = {"stick_tolerance": mc.tolerance}
+    mcyc = cycle_features(ds, mc.window, **opts)
+    pcyc = cycle_features(sim, (result.settle, float(sim.time.values[-1])), **opts)
+    rms = float(np.sqrt(np.mean((mcyc["waveform"] - pcyc["waveform"]) ** 2))) if pcyc["n_cycles"] else math.nan
+    _mean_cycles(a2, mcyc, pcyc, "fitted model")
+    a2.set_title(f"Mean cycle (RMS difference {rms * RPM:.1f} rpm)", fontsize=9)
+    return fig
+
+
+def plot_validation(result, *, ax=None, cycles=4, title=None):
+    """A prediction (:func:`stickslip.experiment.validate.validate`): bit speed over a few cycles
+    (model aligned at its first breakaway) and the mean cycle."""
+    import numpy as np
+
+    fig, (a0, a1) = _axes(ax, [["A", "B"]], (12, 4.2))
+    v = result
+    tm, wm = v.measured_dataset_time, v.measured_dataset_speed
+    mb = v.measured_cycle["start"]
+    pb = v.predicted_cycle["start"]
+    if len(mb) and len(pb):
+        span = cycles * float(np.mean(v.measured_cycle["period"]))
+        sel = (tm >= mb[0]) & (tm <= mb[0] + span)
+        a0.plot(tm[sel] - mb[0], wm[sel] * RPM, color="k", lw=1.2, label="measured")
+        ts = v.simulation.time.values
+        ss = (ts >= pb[0]) & (ts <= pb[0] + span)
+        a0.plot(ts[ss] - pb[0], v.simulation.bit_speed.values[ss] * RPM, color="C3", lw=1.2, label="predicted")
+    a0.set_xlabel("time from a breakaway (s)")
+    a0.set_ylabel("bit speed (rpm)")
+    a0.legend(loc="upper right", fontsize=8)
+    a0.grid(alpha=0.3)
+    e = v.errors
+    a0.set_title(title or (f"Prediction of {v.window[0]:g}–{v.window[1]:g} s at {v.wob:.0f} N: period "
+                           f"{100 * e['period']:+.1f} %, peak {100 * e['bit_speed_max']:+.1f} %, stick "
+                           f"{100 * e['stick_fraction']:+.1f} pt"), fontsize=9)
+    _mean_cycles(a1, v.measured_cycle, v.predicted_cycle, "predicted")
+    a1.set_title(f"Mean cycle (RMS difference {v.waveform_rms * RPM:.1f} rpm)", fontsize=9)
     return fig

@@ -1,0 +1,201 @@
+"""Output-error identification (stickslip.experiment.oefit) and validation on windows not fitted:
+known parameters back from synthetic CSV and TDMS files with encoder counts and noise."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pandas as pd
+import pytest
+from conftest import RIG
+
+from stickslip import load_config, simulate
+from stickslip.cli import main
+from stickslip.experiment.channels import write_channel_map
+from stickslip.experiment.oefit import bootstrap, identify_output
+from stickslip.experiment.readers import read_measurement
+from stickslip.experiment.synthetic import synthesize, write_measurement
+from stickslip.experiment.validate import validate
+
+#: a Pavone brake: friction = coefficient x the measured normal force
+TRUTH = {"string.stiffness": 2.0, "rotor.inertia": 0.01, "friction.static_coefficient": 0.068,
+         "friction.dynamic_coefficient": 0.045, "friction.decay": 0.2, "rotor.damping": 0.005}
+NO_EFFECT = {"string.damping": 1e-6}  # a damping far too small to change anything
+WINDOW = (10.0, 16.0)
+WITHIN_1PCT = ("string.stiffness", "rotor.inertia", "friction.static_coefficient",
+               "friction.dynamic_coefficient", "friction.decay")
+
+
+def _truth(wob=550.0, duration=16.0):
+    return load_config(RIG).replace({"friction.law": "pavone", **TRUTH, **NO_EFFECT, "bit.wob": wob,
+                                     "simulation.duration": duration, "simulation.output_step": 0.001})
+
+
+@pytest.fixture(scope="module")
+def measured():
+    """16 s of the rig from rest, as read: 1000-count encoders, 0.5 rpm speed and 0.02 N·m torque
+    noise, brake force 550 N ± 2 N."""
+    return synthesize(simulate(_truth()), wob="550 N", seed=3)
+
+
+def _with_nan_stretch(path, t0=12.9, t1=13.3):
+    df = pd.read_csv(path)
+    bad = (df["time"] >= t0) & (df["time"] <= t1)
+    for col in ("bit_speed", "bit_angle", "bit_torque"):
+        df.loc[bad, col] = np.nan
+    df.to_csv(path, index=False)
+
+
+@pytest.fixture(scope="module", params=["csv", "tdms"])
+def fitted(request, measured, tmp_path_factory):
+    fmt = request.param
+    path = tmp_path_factory.mktemp("oe") / f"run.{fmt}"
+    cmap = write_measurement(measured, path)
+    if fmt == "csv":
+        _with_nan_stretch(path)  # a dropout on the bit channels: its cycle is left out
+    ds = read_measurement(path, cmap)
+    start = {"string.stiffness": 1.8, "rotor.inertia": 0.011, "rotor.damping": 0.0055}  # 10 % off
+    return fmt, identify_output(ds, _truth(), list(TRUTH), windows=WINDOW, start=start)
+
+
+def test_recovers_the_truth_from_counts_and_noise(fitted):
+    fmt, r = fitted
+    errors = {k: r.fitted[k] / v - 1 for k, v in TRUTH.items()}
+    print(fmt, {k: f"{100 * e:+.3f} %" for k, e in errors.items()}, f"{r.seconds:.1f} s")
+    for k in WITHIN_1PCT:
+        assert abs(errors[k]) < 0.01, f"{fmt}: {k} off by {100 * errors[k]:.2f} %"
+    assert abs(errors["rotor.damping"]) < 0.20
+    assert r.cycles[0].signals == ("bit_angle", "top_angle", "bit_torque", "current")  # counts, as read
+    assert r.cycles[0].wob == pytest.approx(550.0, abs=1.0)
+    assert r.chi2_reduced < 2.0
+    if fmt == "csv":
+        assert r.cycles[0].n_skipped >= 1  # the cycle holding the NaN stretch
+        assert r.quality[0]["invalid"]["bit_speed"] > 300
+
+
+def test_verdicts_and_intervals(fitted):
+    _fmt, r = fitted
+    for k in TRUTH:
+        assert r.identifiable[k], k
+        lo, hi = r.interval[k]
+        assert lo < r.fitted[k] < hi
+    corr = r.correlation
+    assert corr.shape == (len(r.keys),) * 2
+    i, j = r.keys.index("string.stiffness"), r.keys.index("rotor.inertia")
+    assert np.isfinite(corr[i, j]) and abs(corr[i, j]) <= 1.0 + 1e-9
+    assert "identifiable" in r.summary() and "NOT identifiable" not in r.summary()
+
+
+def test_a_key_without_effect_is_not_identifiable(measured, tmp_path):
+    path = tmp_path / "run.csv"
+    ds = read_measurement(path, write_measurement(measured, path))
+    keys = ["string.stiffness", "rotor.inertia", *NO_EFFECT]
+    r = identify_output(ds, _truth(), keys, windows=(10.0, 13.0))
+    assert r.identifiable["string.stiffness"] and r.identifiable["rotor.inertia"]
+    k = "string.damping"
+    assert not r.identifiable[k]
+    assert r.interval[k] == (0.0, math.inf)
+    assert "NOT identifiable" in r.summary()
+
+
+def test_bootstrap_intervals(measured, tmp_path):
+    path = tmp_path / "run.csv"
+    ds = read_measurement(path, write_measurement(measured, path))
+    r = identify_output(ds, _truth(), ["string.stiffness", "rotor.inertia"], windows=(10.0, 13.0))
+    b = bootstrap(r, 4, seed=1)
+    for k in r.keys:
+        lo, hi = b["interval"][k]
+        assert lo <= r.fitted[k] * 1.001 and hi >= r.fitted[k] * 0.999
+        assert 0 < b["std"][k] < 0.05 * r.fitted[k]
+    assert "bootstrap (4 refits)" in r.summary()
+
+
+@pytest.fixture(scope="module")
+def other_force(tmp_path_factory):
+    """The same rig at a 9 % higher brake force: the period and peak change."""
+    d = tmp_path_factory.mktemp("oe600")
+    ds = synthesize(simulate(_truth(wob=600.0)), wob="600 N", seed=4)
+    cmap = write_measurement(ds, d / "run600.csv")
+    return d / "run600.csv", cmap
+
+
+def test_validate_predicts_another_brake_force(fitted, other_force):
+    _fmt, r = fitted
+    ds = read_measurement(*other_force)
+    v = validate(r.config, ds, WINDOW)
+    assert v.wob == pytest.approx(600.0, abs=1.0)
+    plain = validate(r.config, ds, WINDOW, operating_point=False)  # at the fitted 550 N instead
+    assert abs(plain.errors["period"]) > 0.02  # the brake force matters ...
+    for k in ("period", "bit_speed_max", "bit_speed_mean"):
+        assert abs(v.errors[k]) < 0.01, (k, v.errors[k])  # ... and the model follows it
+    assert abs(v.errors["stick_fraction"]) < 0.01
+    assert "predicted" in v.summary()
+
+
+def test_windows_fitted_jointly_with_a_local_operating_point(measured, other_force, tmp_path):
+    path = tmp_path / "run.csv"
+    a = read_measurement(path, write_measurement(measured, path))
+    b = read_measurement(*other_force)
+    r = identify_output([a, b], _truth(), ["string.stiffness", "rotor.inertia", "friction.static_coefficient"],
+                        windows=[(10.0, 14.0), (10.0, 14.0)], local=["motor.voltage"],
+                        start={"string.stiffness": 2.1, "motor.voltage": 12.5})
+    assert [mc.wob for mc in r.cycles] == [pytest.approx(550, abs=1), pytest.approx(600, abs=1)]
+    assert r.fitted["string.stiffness"] == pytest.approx(2.0, rel=0.01)
+    assert r.fitted["friction.static_coefficient"] == pytest.approx(0.068, rel=0.01)
+    assert len(r.local["motor.voltage"]) == 2
+    for v in r.local["motor.voltage"]:
+        assert v == pytest.approx(12.8, rel=0.01)
+
+
+def test_cli_identify_output_error_and_validate(measured, other_force, tmp_path, capsys):
+    path = tmp_path / "run.csv"
+    cmap = write_measurement(measured, path)
+    cmap_path = write_channel_map(cmap, tmp_path / "map.toml")
+    model = tmp_path / "model.toml"
+    model.write_text(_truth().to_toml())
+    fitted = tmp_path / "fitted.toml"
+    code = main(["experiment", "identify", str(path), "--channels", str(cmap_path), "--model", str(model),
+                 "--method", "output-error", "--fit", "string.stiffness,rotor.inertia", "--window", "10:14",
+                 "--start", "string.stiffness=2.2", "-o", str(fitted), "--plot", str(tmp_path / "fit.png")])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "identifiable" in out and "whole cycles" in out
+    assert load_config(fitted).get("string.stiffness") == pytest.approx(2.0, rel=0.01)
+    assert "identifiable" in fitted.read_text().split("model =")[0]
+    assert (tmp_path / "fit.png").stat().st_size > 20_000
+    data600, cmap600 = other_force
+    map600 = write_channel_map(cmap600, tmp_path / "map600.toml")
+    code = main(["experiment", "validate", str(fitted), "--data", str(data600), "--channels", str(map600),
+                 "--window", "10:16", "--plot", str(tmp_path / "val.png")])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "mean brake force 600" in out and "period" in out and "mean-cycle bit speed RMS" in out
+    assert (tmp_path / "val.png").stat().st_size > 20_000
+
+
+@pytest.mark.parametrize("argv, field", [
+    (["--method", "output-error", "--signals", "bit_sped"], "signals"),
+    (["--method", "output-error", "--bootstrap", "-1"], "--bootstrap"),
+    (["--signals", "bit_speed"], "--signals"),
+    (["--window", "10:12", "--window", "12:14"], "--window"),
+    (["--method", "output-error", "--local", "string.stifness"], "string.stifness"),
+])
+def test_cli_user_errors(measured, tmp_path, capsys, argv, field):
+    path = tmp_path / "run.csv"
+    cmap_path = write_channel_map(write_measurement(measured, path), tmp_path / "map.toml")
+    code = main(["experiment", "identify", str(path), "--channels", str(cmap_path), "--model", str(RIG),
+                 "--fit", "string.stiffness", "-o", str(tmp_path / "f.toml"), *argv])
+    err = capsys.readouterr().err
+    assert code == 2
+    assert field in err and "Traceback" not in err
+    assert len(err.strip().splitlines()) == 1
+
+
+def test_validate_cli_bad_window(measured, tmp_path, capsys):
+    path = tmp_path / "run.csv"
+    cmap_path = write_channel_map(write_measurement(measured, path), tmp_path / "map.toml")
+    code = main(["experiment", "validate", str(RIG), "--data", str(path), "--channels", str(cmap_path),
+                 "--window", "14:10"])
+    err = capsys.readouterr().err
+    assert code == 2 and "--window" in err and len(err.strip().splitlines()) == 1
