@@ -199,3 +199,27 @@ def test_validate_cli_bad_window(measured, tmp_path, capsys):
                  "--window", "14:10"])
     err = capsys.readouterr().err
     assert code == 2 and "--window" in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.fixture(scope="module")
+def real():
+    from conftest import REAL, RIG_MAP
+
+    if not REAL.exists():
+        pytest.skip(f"real rig data not found at {REAL}")
+    return read_measurement(REAL, RIG_MAP)
+
+
+def test_shipped_real_fit_reproduces_its_window_and_predicts_another(real):
+    """examples/rig_fitted_oe.toml (output-error fit of 37–41 s, docs/experiments.md) against the
+    measured run: its own window, and 44–48 s at that window's mean brake force."""
+    from conftest import EXAMPLES
+
+    fitted = load_config(EXAMPLES / "rig_fitted_oe.toml")
+    own = validate(fitted, real, (37.0, 41.0), signals="bit_speed,bit_torque", settle=20.0)
+    assert abs(own.errors["period"]) < 0.02 and abs(own.errors["bit_speed_max"]) < 0.02
+    assert abs(own.errors["stick_fraction"]) < 0.02
+    assert own.waveform_rms * 30 / np.pi < 10.0
+    other = validate(fitted, real, (44.0, 48.0), signals="bit_speed,bit_torque", settle=20.0)
+    assert other.wob > own.wob * 1.03  # another operating point
+    assert abs(other.errors["period"]) < 0.06 and abs(other.errors["bit_speed_max"]) < 0.06

@@ -82,6 +82,8 @@ def register(sub):
                    "or speeds, bit torque, current, as recorded)")
     i.add_argument("--local", metavar="KEY,KEY,...", help="output-error: keys with one value per window "
                    "(operating point, e.g. motor.voltage)")
+    i.add_argument("--feature-weight", type=float, metavar="W",
+                   help="output-error: weight of the --features terms (default 1; each in units of 1 %% of the value)")
     i.add_argument("--bootstrap", type=int, default=0, metavar="N",
                    help="output-error: parametric-bootstrap intervals from N refits")
     i.set_defaults(func=run_identify)
@@ -203,8 +205,9 @@ def run_identify(args) -> int:
     for opt in ("signals", "local"):
         if getattr(args, opt):
             raise ConfigError(f"--{opt}", "is an option of --method output-error")
-    if args.bootstrap:
-        raise ConfigError("--bootstrap", "is an option of --method output-error")
+    for opt in ("bootstrap", "feature_weight"):
+        if getattr(args, opt):
+            raise ConfigError("--" + opt.replace("_", "-"), "is an option of --method output-error")
     features = DEFAULT_FEATURES if args.features is None else [f.strip() for f in args.features.split(",") if f.strip()]
     start = parse_sets(args.start)
     window = _one_window(args.window)
@@ -238,15 +241,19 @@ def _one_window(windows):
 def _run_output_error(args, ds, cfg):
     from ..experiment.oefit import bootstrap, identify_output
 
-    if args.features or args.waveform:
-        raise ConfigError("--features" if args.features else "--waveform", "is an option of --method features")
+    if args.waveform:
+        raise ConfigError("--waveform", "is an option of --method features")
+    if args.feature_weight is not None and not args.feature_weight > 0:
+        raise ConfigError("--feature-weight", f"must be a positive number, got {args.feature_weight:g}")
+    features = [f.strip() for f in args.features.split(",") if f.strip()] if args.features else ()
     if args.bootstrap < 0:
         raise ConfigError("--bootstrap", f"must be a non-negative number of refits, got {args.bootstrap}")
     windows = [parse_window(w) for w in args.window] if args.window else [None]
     local = [k.strip() for k in args.local.split(",") if k.strip()] if args.local else ()
     result = identify_output(ds, cfg, args.fit, windows=windows, local=local, signals=args.signals,
                              settle=args.settle, start=parse_sets(args.start) or None,
-                             stick_tolerance=args.stick_tolerance, cutoff=args.cutoff)
+                             stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, features=features,
+                             feature_weight=args.feature_weight or 1.0)
     if args.bootstrap:
         bootstrap(result, args.bootstrap)
     print(result.summary())

@@ -138,6 +138,9 @@ class _Problem:
     weights: list = None
     sizes: list = None
     factors: list = None  # per window: WOB / reference WOB, applied to fitted friction torques
+    features: tuple = ()
+    targets: list = None
+    feature_weight: float = 1.0
 
 
     @property
@@ -179,10 +182,26 @@ class _Problem:
             try:
                 sim, breaks = self.simulate(x, w)
                 r = cycle_residuals(sim, breaks, mc, self.weights[w])
+                if self.features:
+                    r = np.concatenate([r, self.feature_terms(sim, w)])
             except StickSlipError:
                 r = np.full(self.sizes[w], PENALTY)
             out.append(r)
         return np.concatenate(out)
+
+    def feature_terms(self, sim, w):
+        """``(model − measured)/σ_f`` of the cycle features (σ_f: 1 % of the value, 0.01 for the
+        stick fraction), the model measured alike over its cycles after the transient."""
+        from .metrics import measured_metrics
+
+        m = measured_metrics(sim, (self.settle, float(sim["time"].values[-1])), stick_tolerance=self.tolerances[w],
+                             **self.opts)
+        out = []
+        for f in self.features:
+            target = self.targets[w][f]
+            sig = 0.01 if f == "stick_fraction" else 0.01 * abs(target)
+            out.append((m[f] - target) / sig if math.isfinite(m[f]) else PENALTY)
+        return np.asarray(out) * self.feature_weight
 
 
 def _windows_and_runs(ds, windows):
@@ -256,7 +275,7 @@ def _assemble(values: dict) -> dict:
 def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, settle=8.0, start=None,
                     stick_tolerance=None, cutoff=None, min_stick=MIN_STICK, min_slip=MIN_SLIP, max_nfev=80,
                     diff_step=3e-3, reweight=True, operating_point=True, curve_start=True,
-                    feature_start=True) -> OutputFit:
+                    feature_start=True, features=(), feature_weight=1.0) -> OutputFit:
     """Output-error fit of config keys on the raw channels of one or several windows.
 
     Parameters
@@ -282,6 +301,11 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
     curve_start : bool
         Start the friction keys not given in ``start`` from the first window's torque–speed curve
         (:func:`~.identify.identify`'s friction stage, at the window's mean brake force).
+    features : sequence of str
+        Cycle features (:data:`~.identify.FEATURES`, e.g. period, bit_speed_max, stick_fraction)
+        added to the residual, ``feature_weight × (model − measured)/σ_f`` per window (σ_f 1 % of
+        the value, 0.01 for the stick fraction): for a model that cannot follow every sample (a
+        real rig), they keep the fit on the cycle's shape descriptors.
     feature_start : bool
         Start the other shared keys from a fit of the first window's cycle features (period,
         peak, mean speed, stick fraction: :func:`~.identify.identify`), which brings the model's
@@ -308,7 +332,18 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
     prob, base = _setup(runs, windows, base, shared, local, signals, float(settle), opts, stick_tolerance, cutoff,
                         operating_point)
     prob.weights = [dict.fromkeys(mc.signals, 1.0) for mc in prob.cycles]
-    prob.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles for mc in prob.cycles]
+    if features:
+        from .identify import FEATURES
+        from .metrics import measured_metrics
+
+        for f in features:
+            if f not in FEATURES:
+                raise ConfigError("features", f"unknown feature {f!r}; choose from {', '.join(FEATURES)}")
+        prob.features, prob.feature_weight = tuple(features), float(feature_weight)
+        prob.targets = [measured_metrics(r, win, stick_tolerance=mc.tolerance, cutoff=cutoff, **opts)
+                        for r, win, mc in zip(runs, windows, prob.cycles)]
+    prob.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles + len(prob.features)
+                  for mc in prob.cycles]
     x0 = np.zeros(prob.n_params)
     if np.all(prob.residual(x0) == PENALTY):
         raise DataError("model", "the starting model does not stick-slip in any window: start closer to the rig")
@@ -449,8 +484,8 @@ def _row_weights(prob, r):
         for j in range(len(mc.signals)):
             sel = lab == j
             w[sel] = 1.0 / math.sqrt(correlation_time(seg[sel]))
-        out.append(w)
-        off += lab.size
+        out += [w, np.ones(len(prob.features))]
+        off += lab.size + len(prob.features)
     return np.concatenate(out)
 
 
