@@ -75,30 +75,10 @@ def register(sub):
                    help="simulated transient discarded before the comparison (default 3 s)")
     i.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a model value (repeatable)")
     i.add_argument("--plot", metavar="PNG", help="write the overlay figure (measured vs fitted model)")
-    i.add_argument("--method", choices=("features", "output-error"), default="features",
-                   help="'features': friction from the torque-speed curve, structure from cycle features (default); "
-                        "'output-error': all keys jointly on the raw channels, re-synchronised at each breakaway")
-    i.add_argument("--signals", metavar="S,S,...", help="output-error: channels compared (default: encoder angles "
-                   "or speeds, bit torque, current, as recorded)")
-    i.add_argument("--local", metavar="KEY,KEY,...", help="output-error: keys with one value per window "
-                   "(operating point, e.g. motor.voltage)")
-    i.add_argument("--feature-weight", type=float, metavar="W",
-                   help="output-error: weight of the --features terms (default 1; each in units of 1 %% of the value)")
-    i.add_argument("--bootstrap", type=int, default=0, metavar="N",
-                   help="output-error: parametric-bootstrap intervals from N refits")
+    _output_error_options(i)
     i.set_defaults(func=run_identify)
 
-    v = esub.add_parser("validate", help="predict a measured window with a fitted model and report the errors",
-                        description="Simulate a fitted model at a measured window's operating point (its mean brake "
-                                    "force) and compare period, peak, mean, stick fraction, the mean cycle and the raw "
-                                    "signals with the measurement.")
-    v.add_argument("fitted", metavar="FITTED.toml", help="fitted model config (from `experiment identify`)")
-    v.add_argument("--data", required=True, metavar="FILE", help="measured file (.mat, .csv, .tdms)")
-    _measurement_options(v)
-    v.add_argument("--signals", metavar="S,S,...", help="channels compared cycle by cycle")
-    v.add_argument("--settle", type=float, default=8.0, metavar="SECONDS", help="simulated transient (default 8 s)")
-    v.add_argument("--plot", metavar="PNG", help="write the measured vs predicted figure")
-    v.set_defaults(func=run_validate)
+    _register_validate(esub)
 
     c = esub.add_parser("compare", help="experimental vs numerical bifurcation diagram",
                         description="Build the experimental bifurcation diagram (one point per file, or per window of "
@@ -124,6 +104,34 @@ def register(sub):
                    help="write the experimental diagram here and the model's to FILE_model.nc")
     c.add_argument("--plot", metavar="PNG", help="write both diagrams in one figure")
     c.set_defaults(func=run_compare)
+
+
+def _output_error_options(i):
+    i.add_argument("--method", choices=("features", "output-error"), default="features",
+                   help="'features': friction from the torque-speed curve, structure from cycle features (default); "
+                        "'output-error': all keys jointly on the raw channels, re-synchronised at each breakaway")
+    i.add_argument("--signals", metavar="S,S,...", help="output-error: channels compared (default: encoder angles "
+                   "or speeds, bit torque, current, as recorded)")
+    i.add_argument("--local", metavar="KEY,KEY,...", help="output-error: keys with one value per window "
+                   "(operating point, e.g. motor.voltage)")
+    i.add_argument("--feature-weight", type=float, metavar="W",
+                   help="output-error: weight of the --features terms (default 1; each in units of 1 %% of the value)")
+    i.add_argument("--bootstrap", type=int, default=0, metavar="N",
+                   help="output-error: parametric-bootstrap intervals from N refits")
+
+
+def _register_validate(esub):
+    v = esub.add_parser("validate", help="predict a measured window with a fitted model and report the errors",
+                        description="Simulate a fitted model at a measured window's operating point (its mean brake "
+                                    "force) and compare period, peak, mean, stick fraction, the mean cycle and the raw "
+                                    "signals with the measurement.")
+    v.add_argument("fitted", metavar="FITTED.toml", help="fitted model config (from `experiment identify`)")
+    v.add_argument("--data", required=True, metavar="FILE", help="measured file (.mat, .csv, .tdms)")
+    _measurement_options(v)
+    v.add_argument("--signals", metavar="S,S,...", help="channels compared cycle by cycle")
+    v.add_argument("--settle", type=float, default=8.0, metavar="SECONDS", help="simulated transient (default 8 s)")
+    v.add_argument("--plot", metavar="PNG", help="write the measured vs predicted figure")
+    v.set_defaults(func=run_validate)
 
 
 def _raw():

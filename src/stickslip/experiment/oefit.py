@@ -43,8 +43,9 @@ from ..errors import ConfigError, DataError, StickSlipError
 from .cycles import check_signals, cycle_residuals, measured_cycles, simulated_breakaways
 from .identify import _as_si, _check_effect, _check_fit_keys
 from .metrics import MIN_SLIP, MIN_STICK, _check_window, data_quality
+from .uncertainty import _covariance, _profile_effect, _row_weights, bootstrap
 
-__all__ = ["OutputFit", "identify_output", "bootstrap", "IDENTIFIABLE_SIGMA"]
+__all__ = ["OutputFit", "identify_output", "bootstrap", "signal_rms", "IDENTIFIABLE_SIGMA"]
 
 PENALTY = 1e3
 IDENTIFIABLE_SIGMA = 0.2  # largest σ of log(value) of an identifiable key
@@ -54,8 +55,6 @@ REWEIGHT_PASSES = 3
 BOUND = math.log(20.0)
 #: simulated output samples per measured sample (the model is interpolated at the measured times)
 OVERSAMPLE = int(__import__("os").environ.get("SS_OVERSAMPLE", "1"))
-PROFILE_STEP = math.log(2.0)
-CHI2_95 = 3.841458820694124
 TORQUE_KEYS = ("friction.static_torque", "friction.dynamic_torque", "friction.torques")
 Z95 = 1.959963984540054
 
@@ -113,7 +112,7 @@ class OutputFit:
             lines.append(f"bootstrap ({self.bootstrap['n']} refits) 95 % intervals:")
             for k in self.keys:
                 lo, hi = self.bootstrap["interval"][k]
-                lines.append(f"  {k:<{width}}  [{lo:.4g}, {hi:.4g}]")
+                lines.append(f"  {k:<{width}}  [{lo:.6g}, {hi:.6g}]")
         for (t0, t1), rms in zip(self.windows, self.signal_rms):
             lines.append(f"rms misfit {t0:g}–{t1:g} s: " + ", ".join(f"{k} {v:.3g}" for k, v in rms.items()))
         lines.append(f"chi2/dof {self.chi2_reduced:.3g}, {self.nfev} model runs, {self.seconds:.1f} s"
@@ -312,6 +311,29 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
         cycle close enough for the output-error fit not to lose its phase.
     """
     t_start = _time.perf_counter()
+    base, shared, local = _keys(config, fit, local, start)
+    runs, windows = _windows_and_runs(ds, windows)
+    opts = {"min_stick": min_stick, "min_slip": min_slip}
+    if curve_start:
+        base = _curve_start(base, shared, set(start or ()), runs[0], windows[0], stick_tolerance, cutoff, opts)
+    if feature_start:
+        base = _feature_start(base, shared + list(local), runs[0], windows[0], stick_tolerance, cutoff, opts)
+    prob, base = _setup(runs, windows, base, shared, local, signals, float(settle), opts, stick_tolerance, cutoff,
+                        operating_point)
+    prob.weights = [dict.fromkeys(mc.signals, 1.0) for mc in prob.cycles]
+    if features:
+        _set_features(prob, features, feature_weight, runs, windows, cutoff, opts)
+    prob.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles + len(prob.features)
+                  for mc in prob.cycles]
+    res, nfev = _fit(prob, max_nfev, diff_step, reweight)
+    out = _result(prob, res, windows, runs, base, nfev, _time.perf_counter() - t_start, opts, stick_tolerance,
+                  cutoff)
+    out._problem = (prob, diff_step)
+    out.measured = list(runs)
+    return out
+
+
+def _keys(config, fit, local, start):
     base = load_config(config)
     shared = _check_fit_keys(base, fit)
     local = [] if not local else _check_fit_keys(base, local)
@@ -323,42 +345,35 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
             if k not in shared + local:
                 raise ConfigError("start", f"{k} is not among the fitted keys")
         base = base.replace({k: _as_si(k, v, base) for k, v in start.items()})
-    runs, windows = _windows_and_runs(ds, windows)
-    opts = {"min_stick": min_stick, "min_slip": min_slip}
-    if curve_start:
-        base = _curve_start(base, shared, set(start or ()), runs[0], windows[0], stick_tolerance, cutoff, opts)
-    if feature_start:
-        base = _feature_start(base, shared + list(local), runs[0], windows[0], stick_tolerance, cutoff, opts)
-    prob, base = _setup(runs, windows, base, shared, local, signals, float(settle), opts, stick_tolerance, cutoff,
-                        operating_point)
-    prob.weights = [dict.fromkeys(mc.signals, 1.0) for mc in prob.cycles]
-    if features:
-        from .identify import FEATURES
-        from .metrics import measured_metrics
+    return base, shared, local
 
-        for f in features:
-            if f not in FEATURES:
-                raise ConfigError("features", f"unknown feature {f!r}; choose from {', '.join(FEATURES)}")
-        prob.features, prob.feature_weight = tuple(features), float(feature_weight)
-        prob.targets = [measured_metrics(r, win, stick_tolerance=mc.tolerance, cutoff=cutoff, **opts)
-                        for r, win, mc in zip(runs, windows, prob.cycles)]
-    prob.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles + len(prob.features)
-                  for mc in prob.cycles]
+
+def _set_features(prob, features, weight, runs, windows, cutoff, opts):
+    from .identify import FEATURES
+    from .metrics import measured_metrics
+
+    for f in features:
+        if f not in FEATURES:
+            raise ConfigError("features", f"unknown feature {f!r}; choose from {', '.join(FEATURES)}")
+    prob.features, prob.feature_weight = tuple(features), float(weight)
+    prob.targets = [measured_metrics(r, win, stick_tolerance=mc.tolerance, cutoff=cutoff, **opts)
+                    for r, win, mc in zip(runs, windows, prob.cycles)]
+
+
+def _fit(prob, max_nfev, diff_step, reweight):
+    """Least squares from the start, then up to :data:`REWEIGHT_PASSES` restarts (fresh trust
+    region) with the signal weights re-estimated at the current optimum."""
     x0 = np.zeros(prob.n_params)
     if np.all(prob.residual(x0) == PENALTY):
         raise DataError("model", "the starting model does not stick-slip in any window: start closer to the rig")
     res, nfev = _solve(prob, x0, max_nfev, diff_step)
     for _ in range(REWEIGHT_PASSES):
         changed = _reweight(prob, res.x) if reweight else False
-        res, n2 = _solve(prob, res.x, max_nfev, diff_step)  # a fresh trust region (and the new weights)
+        res, n2 = _solve(prob, res.x, max_nfev, diff_step)
         nfev += n2
         if not changed:
             break
-    out = _result(prob, res, windows, runs, base, nfev, _time.perf_counter() - t_start, opts, stick_tolerance,
-                  cutoff)
-    out._problem = (prob, diff_step)
-    out.measured = list(runs)
-    return out
+    return res, nfev
 
 
 def _curve_start(base, shared, given, ds, window, stick_tolerance, cutoff, opts):
@@ -418,21 +433,6 @@ def _solve(prob, x0, max_nfev, diff_step):
     return res, int(res.nfev) * (1 + x0.size)
 
 
-def _profile_effect(prob, x, rows, s2):
-    """Per parameter: does a factor-2 change either way (the others held) raise the cost by more
-    than the 95 % χ²₁ quantile (3.84 s²)? A key the data do not see fails (not identifiable)."""
-    base = float(np.sum((prob.residual(x) * rows) ** 2))
-    out = []
-    for i in range(x.size):
-        rises = []
-        for step in (-PROFILE_STEP, PROFILE_STEP):
-            xi = x.copy()
-            xi[i] += step
-            rises.append(float(np.sum((prob.residual(xi) * rows) ** 2)) - base)
-        out.append(min(rises) > CHI2_95 * s2)
-    return out
-
-
 def signal_rms(sim, breaks, mc, weights=None) -> dict:
     """Per signal: RMS difference model − measurement over the window's whole cycles (SI), with
     the cycles re-synchronised as in the fit."""
@@ -471,44 +471,6 @@ def _reweight(prob, x) -> bool:
     return changed
 
 
-def _row_weights(prob, r):
-    """``1/√τ`` per residual, τ the correlation time of its window's signal (see
-    :func:`~.cycles.correlation_time`): the covariance counts independent samples only."""
-    from .cycles import correlation_time, residual_layout
-
-    out, off = [], 0
-    for mc in prob.cycles:
-        lab = residual_layout(mc)
-        seg = r[off:off + lab.size]
-        w = np.ones(lab.size)
-        for j in range(len(mc.signals)):
-            sel = lab == j
-            w[sel] = 1.0 / math.sqrt(correlation_time(seg[sel]))
-        out += [w, np.ones(len(prob.features))]
-        off += lab.size + len(prob.features)
-    return np.concatenate(out)
-
-
-def _covariance(J, chi2, m, n):
-    dof = m - n
-    s2 = max(1.0, chi2 / dof) if dof > 0 else 1.0
-    _u, s, vt = np.linalg.svd(J, full_matrices=False)
-    tiny = s <= (s.max() if s.size else 0.0) * 1e-8
-    inv = np.where(tiny, np.inf, 1.0 / np.where(tiny, 1.0, s) ** 2)
-    with np.errstate(invalid="ignore"):
-        cov = (vt.T * np.where(np.isinf(inv), 0.0, inv)) @ vt * s2
-    sd = np.sqrt(np.abs(np.diag(cov)))
-    # a key the data do not see (no effect), or the main part of a direction they do not see, is
-    # unbounded
-    norms = np.linalg.norm(J, axis=0)
-    sd[norms <= norms.max() * 1e-8] = np.inf
-    for i in np.flatnonzero(tiny):
-        sd[np.abs(vt[i]) > 0.5] = np.inf
-    with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov / np.outer(sd, sd)
-    return sd, corr, s2
-
-
 def _result(prob, res, windows, runs, base, nfev, seconds, opts, stick_tolerance, cutoff):
     x = res.x
     chi2 = float(np.sum(res.fun**2))
@@ -539,76 +501,3 @@ def _result(prob, res, windows, runs, base, nfev, seconds, opts, stick_tolerance
                      tuple(prob.shared), local, list(windows), prob.cycles, cfgs, list(sims), list(brks), rms,
                      sigma, chi2 / max(m - n, 1), bool(res.success), str(res.message), nfev, seconds, quality,
                      prob.settle)
-
-
-# ---------------------------------------------------------------------------------------------
-# parametric bootstrap
-
-
-def bootstrap(result: OutputFit, n=20, *, seed=0, max_nfev=40) -> dict:
-    """Parametric bootstrap: refit ``n`` times on records resimulated from the fitted model.
-
-    Each replicate simulates every window with the fitted values at its operating point and passes
-    it through the measurement chain of :func:`~.synthetic.synthesize` — encoder quantisation at
-    the record's resolution, Gaussian speed and torque noise of the σ estimated from the record —,
-    finds the breakaways again and refits from the estimate. So the spread includes what the noise
-    does to the breakaway times and the counts, not only white noise on the samples.
-
-    Returns (and stores in ``result.bootstrap``) ``{"n", "samples": {key: array}, "interval":
-    {key: (lo, hi)}, "percentile", "bias", "std"}``: ``interval`` is the basic (reverse-percentile)
-    95 % interval — the refits' 2.5–97.5 % offsets from the estimate, reflected about it, so a bias
-    of the method (the refits' mean offset, ``bias``) is taken out —; ``percentile`` the plain one.
-    """
-    import copy
-
-    prob, diff_step = result._problem
-    x_hat = np.array([math.log(result.fitted[k] / prob.p0[k]) for k in prob.shared]
-                     + [math.log(result.local[k][w] / prob.p0[k][w]) for w in range(len(prob.cycles))
-                        for k in prob.local])
-    draws = []
-    for b in range(int(n)):
-        p = copy.copy(prob)
-        p.cycles = [_resimulated(prob, x_hat, w, result.measured[w], seed * 1000 + b * 10 + w)
-                    for w in range(len(prob.cycles))]
-        p.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles for mc in p.cycles]
-        res, _ = _solve(p, x_hat, max_nfev, diff_step)
-        draws.append(res.x[: len(prob.shared)])
-    draws = np.array(draws)
-    samples = {k: prob.p0[k] * np.exp(draws[:, i]) for i, k in enumerate(prob.shared)}
-    interval, bias = {}, {}
-    for i, k in enumerate(prob.shared):
-        lo, hi = np.percentile(draws[:, i], [2.5, 97.5])
-        xk = x_hat[i]
-        # basic (reverse-percentile) interval: the refits' offset from the estimate, the other way
-        interval[k] = (prob.p0[k] * math.exp(2 * xk - hi), prob.p0[k] * math.exp(2 * xk - lo))
-        bias[k] = float(result.fitted[k] * (math.exp(float(np.mean(draws[:, i])) - xk) - 1.0))
-    out = {"n": int(n), "samples": samples, "interval": interval, "bias": bias,
-           "percentile": {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5))) for k, v in samples.items()},
-           "std": {k: float(np.std(v, ddof=1)) for k, v in samples.items()}}
-    result.bootstrap = out
-    return out
-
-
-def _resimulated(prob, x, w, ds, seed):
-    """Window ``w`` resimulated with parameters ``x`` and measured again (see :func:`bootstrap`)."""
-    from ..simulate import simulate
-    from .cycles import noise_sigma
-    from .metrics import _valid_values, _window_mask
-    from .synthetic import synthesize
-
-    mc = prob.cycles[w]
-    t0, t1 = mc.window
-    cfg = prob.base[w].replace(prob.changes(x, w))
-    settle = prob.settle
-    sim = simulate(cfg.replace({"simulation.duration": settle + (t1 - t0) + 0.01}))
-    sim = sim.assign_coords(time=sim["time"].values - settle + t0)
-    t = np.asarray(ds["time"].values, float)
-    sel = _window_mask(t, mc.window)
-    noise = {}
-    for name, arg in (("bit_speed", "speed_noise"), ("bit_torque", "torque_noise")):
-        noise[arg] = float(noise_sigma(_valid_values(ds, name)[sel])) if name in ds else 0.0
-    cpr = next((ds[a].attrs.get("counts_per_rev") for a in ("bit_angle", "top_angle") if a in ds), None)
-    fs = float(ds.attrs.get("sample_rate") or 1.0 / np.median(np.diff(t)))
-    syn = synthesize(sim, sample_rate=fs, counts_per_rev=int(cpr) if cpr else None, wob=mc.wob if
-                     math.isfinite(mc.wob) else None, seed=seed, **noise)
-    return measured_cycles(syn, mc.window, mc.signals, stick_tolerance=mc.tolerance, **prob.opts)
