@@ -76,10 +76,12 @@ def test_recovers_the_truth_from_counts_and_noise(fitted):
 
 def test_verdicts_and_intervals(fitted):
     _fmt, r = fitted
-    for k in TRUTH:
+    for k, true in TRUTH.items():
         assert r.identifiable[k], k
         lo, hi = r.interval[k]
         assert lo < r.fitted[k] < hi
+        assert lo <= true <= hi, f"{k}: truth {true:g} outside the 95 % interval [{lo:.6g}, {hi:.6g}]"
+        assert hi / lo < 1.1 if k != "rotor.damping" else hi / lo < 1.5  # and the intervals are informative
     corr = r.correlation
     assert corr.shape == (len(r.keys),) * 2
     i, j = r.keys.index("string.stiffness"), r.keys.index("rotor.inertia")

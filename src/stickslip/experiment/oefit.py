@@ -55,6 +55,7 @@ REWEIGHT_PASSES = 3
 BOUND = math.log(20.0)
 #: simulated output samples per measured sample (the model is interpolated at the measured times)
 OVERSAMPLE = int(__import__("os").environ.get("SS_OVERSAMPLE", "1"))
+DIFF_STEP = 0.01
 TORQUE_KEYS = ("friction.static_torque", "friction.dynamic_torque", "friction.torques")
 Z95 = 1.959963984540054
 
@@ -140,6 +141,7 @@ class _Problem:
     features: tuple = ()
     targets: list = None
     feature_weight: float = 1.0
+    diff_step: float = 0.01
 
 
     @property
@@ -273,7 +275,7 @@ def _assemble(values: dict) -> dict:
 
 def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, settle=8.0, start=None,
                     stick_tolerance=None, cutoff=None, min_stick=MIN_STICK, min_slip=MIN_SLIP, max_nfev=80,
-                    diff_step=3e-3, reweight=True, operating_point=True, curve_start=True,
+                    diff_step=DIFF_STEP, reweight=True, operating_point=True, curve_start=True,
                     feature_start=True, features=(), feature_weight=1.0) -> OutputFit:
     """Output-error fit of config keys on the raw channels of one or several windows.
 
@@ -325,6 +327,7 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
         _set_features(prob, features, feature_weight, runs, windows, cutoff, opts)
     prob.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles + len(prob.features)
                   for mc in prob.cycles]
+    prob.diff_step = diff_step
     res, nfev = _fit(prob, max_nfev, diff_step, reweight)
     out = _result(prob, res, windows, runs, base, nfev, _time.perf_counter() - t_start, opts, stick_tolerance,
                   cutoff)
@@ -425,12 +428,15 @@ def _positive(v) -> bool:
 
 
 def _solve(prob, x0, max_nfev, diff_step):
+    """``least_squares`` (trf, bounded log-parameters) with a central-difference Jacobian of step
+    ``diff_step``: the sampled residual is rough on finer scales (breakaways and transitions fall
+    between samples), and a fine or one-sided step reads that roughness as slope."""
     from scipy.optimize import least_squares
 
     x0 = np.clip(x0, -BOUND + 1e-9, BOUND - 1e-9)
-    res = least_squares(prob.residual, x0, method="trf", diff_step=diff_step, max_nfev=max_nfev,
-                        xtol=1e-6, ftol=1e-8, x_scale=1.0, bounds=(-BOUND, BOUND))
-    return res, int(res.nfev) * (1 + x0.size)
+    res = least_squares(prob.residual, x0, jac=lambda x: _jacobian(prob, x, diff_step), method="trf",
+                        max_nfev=max_nfev, xtol=1e-6, ftol=1e-8, x_scale=1.0, bounds=(-BOUND, BOUND))
+    return res, int(res.nfev) + int(res.njev) * 2 * x0.size
 
 
 def signal_rms(sim, breaks, mc, weights=None) -> dict:
@@ -471,12 +477,23 @@ def _reweight(prob, x) -> bool:
     return changed
 
 
+def _jacobian(prob, x, step=None):
+    """Central differences in log-parameter (step :data:`DIFF_STEP` unless given), for the fit and
+    the covariance (see :func:`_solve`)."""
+    from scipy.optimize._numdiff import approx_derivative
+
+    step = DIFF_STEP if step is None else step
+    lo = np.full(x.size, -BOUND - 2 * step)
+    return approx_derivative(prob.residual, x, method="3-point", abs_step=step, bounds=(lo, -lo))
+
+
 def _result(prob, res, windows, runs, base, nfev, seconds, opts, stick_tolerance, cutoff):
     x = res.x
     chi2 = float(np.sum(res.fun**2))
     m, n = res.fun.size, x.size
     rows = _row_weights(prob, res.fun)
-    sd, corr, s2 = _covariance(res.jac * rows[:, None], float(np.sum((res.fun * rows) ** 2)), float(np.sum(rows**2)), n)
+    J = _jacobian(prob, x, prob.diff_step)
+    sd, corr, s2 = _covariance(J * rows[:, None], float(np.sum((res.fun * rows) ** 2)), float(np.sum(rows**2)), n)
     seen = _profile_effect(prob, x, rows, s2)
     at_bound = np.abs(x) >= BOUND - 1e-6
     fitted, unc, interval, ident = {}, {}, {}, {}
