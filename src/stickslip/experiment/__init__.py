@@ -6,8 +6,11 @@ Submodules are imported on first use so that ``import stickslip.experiment`` sta
 - :mod:`.readers` — :func:`read_measurement` (``.mat``, ``.csv``, ``.tdms`` → SI dataset);
 - :mod:`.synthetic` — :func:`synthesize` and :func:`write_measurement` (simulation → file);
 - :mod:`.metrics` — :func:`measured_metrics` (the simulator's metrics on measured data),
-  :func:`stuck_stretches`, :func:`friction_curve`, :func:`cycle_features`;
+  :func:`stuck_stretches`, :func:`friction_curve`, :func:`cycle_features`, :func:`data_quality`;
 - :mod:`.identify` — :func:`identify` (fit config keys to a measured run);
+- :mod:`.oefit` — :func:`identify_output` (output-error fit on the raw channels, several windows),
+  :func:`bootstrap` (:mod:`.uncertainty`); :mod:`.cycles` (cycles re-synchronised at breakaways);
+- :mod:`.validate` — :func:`validate` (predict a window not used in the fit);
 - :mod:`.compare` — :func:`experimental_bifurcation`, :func:`numerical_bifurcation`,
   :func:`compare_bifurcation`.
 """
@@ -18,6 +21,12 @@ import importlib
 
 __all__ = [
     "Identification",
+    "OutputFit",
+    "Validation",
+    "bootstrap",
+    "data_quality",
+    "identify_output",
+    "validate",
     "compare_bifurcation",
     "cycle_features",
     "experimental_bifurcation",
@@ -43,6 +52,10 @@ _LAZY = {
     "stuck_stretches": "metrics",
     "friction_curve": "metrics",
     "cycle_features": "metrics",
+    "data_quality": "metrics",
+    "identify_output": "oefit",
+    "OutputFit": "oefit",
+    "bootstrap": "uncertainty",
     "experimental_bifurcation": "compare",
     "numerical_bifurcation": "compare",
     "compare_bifurcation": "compare",
@@ -57,6 +70,11 @@ from . import identify as _identify_module
 identify = _identify_module.identify
 Identification = _identify_module.Identification
 del _identify_module
+from . import validate as _validate_module  # same reason as identify
+
+validate = _validate_module.validate
+Validation = _validate_module.Validation
+del _validate_module
 
 
 def __getattr__(name: str):
