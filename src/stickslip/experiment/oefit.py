@@ -26,8 +26,10 @@ Uncertainty: the quick estimate ``cov = s² (JᵀJ)⁻¹`` (``s² = max(1, χ²/
 finite and within a factor 1.5 of the value (σ_log < 0.2), when halving or doubling it alone raises
 χ² by more than the 95 % χ²₁ quantile (a profile check that finite-difference noise cannot fool)
 and when it is not at the search bound (a factor 20 from its start) — a key that changes nothing
-fails and gets an unbounded interval. :func:`bootstrap` gives parametric-bootstrap intervals (refits on records resimulated
-from the fitted model through the measurement chain: encoder counts, noise of the estimated σ).
+fails and gets an unbounded interval. :func:`bootstrap` gives parametric-bootstrap
+intervals (refits on records resimulated from the fitted model through the measurement chain:
+encoder counts, noise of the estimated σ); they come out too narrow (docs/experiments.md), so the
+Jacobian intervals are the ones to use.
 """
 
 from __future__ import annotations
@@ -53,8 +55,6 @@ REWEIGHT_CHI2 = 4.0
 REWEIGHT_PASSES = 3
 #: fitted log-parameters stay within ±BOUND of the start (a factor 20)
 BOUND = math.log(20.0)
-#: simulated output samples per measured sample (the model is interpolated at the measured times)
-OVERSAMPLE = int(__import__("os").environ.get("SS_OVERSAMPLE", "1"))
 DIFF_STEP = 0.01
 TORQUE_KEYS = ("friction.static_torque", "friction.dynamic_torque", "friction.torques")
 Z95 = 1.959963984540054
@@ -231,7 +231,7 @@ def _setup(runs, windows, base, shared, local, signals, settle, opts, stick_tole
         tols.append(mc.tolerance)
         dt = 1.0 / float(ds.attrs.get("sample_rate") or 1.0 / np.median(np.diff(ds["time"].values)))
         cfg = base.replace({"simulation.duration": settle + (mc.n_cycles + 2) * 1.3 * float(np.max(mc.periods)) + 0.3,
-                            "simulation.output_step": dt / OVERSAMPLE})
+                            "simulation.output_step": dt})  # the measured step: taper, shifts in samples
         if use_wob:  # brake friction = coefficient x the window's normal force
             cfg = cfg.replace(_point_changes(base, "bit.wob", mc.wob, True))
         cfgs.append(cfg)
