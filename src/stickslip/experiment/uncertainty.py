@@ -81,7 +81,8 @@ def bootstrap(result, n=20, *, seed=0, max_nfev=40) -> dict:
 
     Each replicate simulates every window with the fitted values at its operating point and passes
     it through the measurement chain of :func:`~.synthetic.synthesize` — encoder quantisation at
-    the record's resolution, Gaussian speed and torque noise of the σ estimated from the record —,
+    the record's resolution with a random encoder zero, Gaussian speed and torque noise of the σ
+    estimated from the record —,
     finds the breakaways again and refits from the estimate. So the spread includes what the noise
     does to the breakaway times and the counts, not only white noise on the samples.
 
@@ -141,6 +142,10 @@ def _resimulated(prob, x, w, ds, seed):
     for name, arg in (("bit_speed", "speed_noise"), ("bit_torque", "torque_noise")):
         noise[arg] = float(noise_sigma(_valid_values(ds, name)[sel])) if name in ds else 0.0
     cpr = next((ds[a].attrs.get("counts_per_rev") for a in ("bit_angle", "top_angle") if a in ds), None)
+    if cpr:  # the encoders' zero is arbitrary: a random phase per replicate decorrelates the counts
+        rng = np.random.default_rng(seed)
+        q = 2 * math.pi / float(cpr)
+        sim = sim.assign({a: sim[a] + rng.uniform(0.0, q) for a in ("bit_angle", "top_angle") if a in sim})
     fs = float(ds.attrs.get("sample_rate") or 1.0 / np.median(np.diff(t)))
     syn = synthesize(sim, sample_rate=fs, counts_per_rev=int(cpr) if cpr else None, wob=mc.wob if
                      math.isfinite(mc.wob) else None, seed=seed, **noise)
