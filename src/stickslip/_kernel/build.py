@@ -77,6 +77,17 @@ def _write_once(path: Path, text: str):
     os.replace(tmp, path)
 
 
+def _prune(folder: Path, prefix: str, keep: str):
+    """Delete the engines (and their numba cache files) this model's older sources generated."""
+    for old in folder.glob(f"{prefix}*.py"):
+        if old.stem != keep and len(old.stem) == len(keep):
+            for f in [old, *(folder / "__pycache__").glob(f"{old.stem}.*")]:
+                try:
+                    f.unlink()
+                except OSError:
+                    pass
+
+
 def engine(kernel):
     """The compiled engine module for a model kernel module (built once per process)."""
     key = kernel.__name__
@@ -88,6 +99,7 @@ def engine(kernel):
         name = f"stickslip_engine_{tag}_{_digest(kernel)}"
         path = _cache_root() / f"{name}.py"
         _write_once(path, _source(kernel))
+        _prune(path.parent, f"stickslip_engine_{tag}_", name)
         spec = importlib.util.spec_from_file_location(name, path)
         mod = importlib.util.module_from_spec(spec)
         sys.modules[name] = mod

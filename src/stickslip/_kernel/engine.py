@@ -31,7 +31,7 @@ The same function detects the steady state on the fly (the sweep engine stops th
 import math
 
 import numpy as np
-from numba import njit, prange
+from numba import njit
 
 from stickslip._kernel.codes import (
     AUTO, RG_OSCILLATING, RG_STEADY, RG_STICK_SLIP, RG_STUCK, RG_UNKNOWN, ST_CONVERGED, ST_FAIL_NONFINITE,
@@ -1061,14 +1061,15 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
 
 
 # ------------------------------------------------------------------ batch entry points
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_batch(Pm, tw, tT, Y0, M0, Gm, R):
-    """Independent runs in parallel: point i from its initial state (Y0[i] / M0[i], or as
-    ``Gm[i, G_INIT]`` says) up to ``Gm[i, G_TEND]`` (or its steady state); summaries in R[i]."""
+    """Independent runs: point i from its initial state (Y0[i] / M0[i], or as ``Gm[i, G_INIT]``
+    says) up to ``Gm[i, G_TEND]`` (or its steady state); summaries in R[i]. Releases the GIL: the
+    caller runs chunks of points on threads (:mod:`stickslip.sweep.threads`)."""
     e1 = np.empty(0)
     e2 = np.empty((0, NS))
     e3 = np.empty((0, NOUT))
-    for i in prange(Pm.shape[0]):
+    for i in range(Pm.shape[0]):
         integrate(Pm[i], tw, tT, Y0[i], M0[i], Gm[i], e1, e2, e3, e1, R[i])
 
 
@@ -1087,9 +1088,10 @@ def continuation_start(P, state, mode, y0):
     return AUTO if mode == STUCK else mode
 
 
-@njit(parallel=True, cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_chains(Pm, tw, tT, Y0, M0, Gm, R):
-    """Continuation: chains c in parallel; along a chain, point j starts from point j−1's final state.
+    """Continuation: chains c one after the other (threads run chunks of chains); along a chain,
+    point j starts from point j−1's final state.
 
     Pm (nc, nj, NP), Y0 (nc, nj, NS), M0 (nc, nj), Gm (nc, nj, NG), R (nc, nj, NR). The first point of
     a chain, and any point after a failed one, starts from its own Y0/M0 (or as its G_INIT says).
@@ -1097,7 +1099,7 @@ def run_chains(Pm, tw, tT, Y0, M0, Gm, R):
     e1 = np.empty(0)
     e2 = np.empty((0, NS))
     e3 = np.empty((0, NOUT))
-    for c in prange(Pm.shape[0]):
+    for c in range(Pm.shape[0]):
         y0 = np.empty(NS)
         g = np.empty(Gm.shape[2])
         for j in range(Pm.shape[1]):
@@ -1108,10 +1110,3 @@ def run_chains(Pm, tw, tT, Y0, M0, Gm, R):
                 m0 = continuation_start(Pm[c, j], R[c, j - 1, R_Y:R_Y + NS], int(R[c, j - 1, R_MODE]), y0)
                 g[G_INIT] = INIT_GIVEN
             integrate(Pm[c, j], tw, tT, y0, m0, g, e1, e2, e3, e1, R[c, j])
-
-
-@njit(parallel=True, cache=True, error_model="numpy")
-def steady_batch(Pm, tw, tT, Y, ok):
-    """Steady rotation of each point (Y[i], ok[i]), stable or not, in parallel."""
-    for i in prange(Pm.shape[0]):
-        ok[i] = steady_rotation(Pm[i], tw, tT, Y[i])

@@ -7,8 +7,6 @@ plain arrays keyed by the sweep variable names.
 
 from __future__ import annotations
 
-import threading
-
 import numpy as np
 
 from .._kernel import layout as L
@@ -17,12 +15,9 @@ from ..config import _check_key, _parse, load_config
 from ..errors import StickSlipError
 from ..metrics import severity
 from ..system import run_settings
+from .threads import run_chunked
 
 __all__ = ["OUTPUTS", "continuation_start", "prepare", "run_points"]
-
-# the compiled batch entry points are not re-entrant under every numba threading layer: one call at a
-# time per process (dask workers with several threads, user threads)
-_KERNEL_LOCK = threading.RLock()
 
 #: per-point outputs: name -> units
 OUTPUTS = {
@@ -166,8 +161,7 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         idx = np.flatnonzero(ok)
         if idx.size:
             Rb = np.empty((idx.size, eng.NR))
-            with _KERNEL_LOCK:
-                eng.run_batch(Pm[idx], tw, tT, Y0[idx], M0[idx], Gm[idx], Rb)
+            run_chunked(eng.run_batch, ((Pm[idx],), (Y0[idx], M0[idx], Gm[idx])), Rb, shared=(tw, tT))
             R[idx] = Rb
     else:
         lens = {len(c) for c in chains}
@@ -186,8 +180,7 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
             Gm[bad, L.G_MAXSTEPS] = 0.0
             Gm[bad, L.G_INIT] = L.INIT_REST
         if nc and nj and ok.any():
-            with _KERNEL_LOCK:
-                eng.run_chains(Pm[ci], tw, tT, Y0[ci], M0[ci], Gm[ci], Rc)
+            run_chunked(eng.run_chains, ((Pm[ci],), (Y0[ci], M0[ci], Gm[ci])), Rc, shared=(tw, tT), chunk=1)
             R[ci.ravel()] = Rc.reshape(nc * nj, eng.NR)
     return summarize(R, errors, eng.NS)
 

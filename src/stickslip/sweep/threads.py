@@ -1,0 +1,56 @@
+"""Running compiled batches on all cores: chunks of points on threads, the GIL released.
+
+The engine's batch entry points (``run_batch``, ``run_chains``) are plain compiled loops that
+release the GIL (``nogil``); here a batch is cut into chunks, handed to a pool of threads
+dynamically (so a chunk of slow points does not hold up the others), and written back in place.
+This keeps numba's parallel compiler (slow to compile) out of the engine.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+__all__ = ["n_threads", "run_chunked"]
+
+#: points (or chains) per task
+CHUNK = 16
+
+
+def n_threads() -> int:
+    """Threads to use: ``NUMBA_NUM_THREADS`` if set, else the cores this process may run on."""
+    env = os.environ.get("NUMBA_NUM_THREADS")
+    if env and env.isdigit() and int(env) > 0:
+        return int(env)
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except AttributeError:  # not on Linux
+        return max(1, os.cpu_count() or 1)
+
+
+def run_chunked(kernel, inputs, out, *, shared=(), chunk=CHUNK):
+    """``kernel(*per_chunk_inputs[:k], *shared, *per_chunk_inputs[k:], out_chunk)`` over chunks of
+    the leading axis, on threads; ``inputs`` is a tuple of arrays split along axis 0, inserted
+    around ``shared`` as ``(before, after)``; ``out`` (split the same way) is filled in place."""
+    before, after = inputs
+    n = out.shape[0]
+    if n == 0:
+        return out
+    cuts = [(a, min(a + chunk, n)) for a in range(0, n, chunk)]
+
+    def task(ab):
+        a, b = ab
+        o = np.ascontiguousarray(out[a:b])
+        kernel(*(x[a:b] for x in before), *shared, *(x[a:b] for x in after), o)
+        out[a:b] = o
+
+    workers = min(n_threads(), len(cuts))
+    if workers <= 1:
+        for ab in cuts:
+            task(ab)
+        return out
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        list(pool.map(task, cuts))
+    return out
