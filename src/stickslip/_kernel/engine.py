@@ -1065,3 +1065,131 @@ def steady_batch(Pm, tw, tT, Y, ok):
     """Steady rotation of each point (Y[i], ok[i]), stable or not, in parallel."""
     for i in prange(Pm.shape[0]):
         ok[i] = steady_rotation(Pm[i], tw, tT, Y[i])
+
+
+# ------------------------------------------------------------------ flows to a section (periodic orbits)
+SEC_TIME = 0  # integrate to t_stop, switching modes at events
+SEC_MAX = 1  # stop at the n-th maximum of the bit speed (the Poincaré section of the cycle tests)
+SEC_BREAK = 2  # stop at the n-th breakaway (stuck → slipping)
+SEC_FROZEN = 3  # integrate to t_stop in the initial mode, no events (one smooth mode segment)
+# flow summary: final state, then these entries
+FL_T, FL_MODE, FL_STUCK, FL_MIN, FL_MAX, FL_NEV, FL_STATUS = range(NS, NS + 7)
+NFL = NS + 7
+
+
+@njit(cache=True, error_model="numpy")
+def flow(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, out, ev):
+    """Integrate from ``y0`` in ``mode0`` (or AUTO) until the ``nret``-th return to a section.
+
+    ``sec``: SEC_MAX (a maximum of the bit speed preceded by a minimum or a stop since the start or
+    the last return), SEC_BREAK (a breakaway), SEC_TIME / SEC_FROZEN (the time ``t_stop``, with or
+    without mode switches). ``t_stop`` also bounds the sections' search. The final point of a
+    section is recomputed by a Runge–Kutta step of exactly its length, like every event, so it
+    depends smoothly on ``y0``. ``out`` (NFL): the final state, its time, mode, the time spent
+    stuck, the least and greatest bit speed (section states and located extrema included), the
+    number of events, and a status (0 reached, 1 failed, 2 no return before ``t_stop``). ``ev``
+    (m, NS + 3) logs the first m events: time, mode before, mode after, state at the switch.
+    """
+    sc = np.empty(NS)
+    tau = point_scales(P, tw, tT, sc)
+    Ts = static_torque(P)
+    y = y0.copy()
+    mode = initial_mode(P, tw, tT, y) if mode0 == AUTO else mode0
+    if mode == STUCK:
+        y[BIT_SPEED] = 0.0
+    K = np.empty((7, NS))
+    yt = np.empty(NS)
+    ynew = np.empty(NS)
+    ytmp = np.empty(NS)
+    dtmp = np.empty((1, NS))
+    rhs(P, tw, tT, mode, y, K, 0)
+    t = 0.0
+    h = min(1e-3 * tau, t_stop)
+    nev, nr, nsteps, status = 0, 0, 0, 2
+    stuck = 0.0
+    wmin = y[BIT_SPEED]
+    wmax = y[BIT_SPEED]
+    dipped = False
+    timed = sec == SEC_TIME or sec == SEC_FROZEN
+    while t < t_stop:
+        if nsteps >= 20_000_000 or h <= 1e-14 * max(1.0, t):
+            status = 1
+            break
+        hh = min(h, t_stop - t)
+        _step(P, tw, tT, mode, y, hh, K, yt, ynew)
+        err = _error_norm(y, ynew, K, hh, rtol, sc)
+        if not math.isfinite(err):
+            h = 0.25 * hh
+            continue
+        if err > 1.0:
+            h = hh * max(0.2, 0.9 * err ** -0.2)
+            continue
+        nsteps += 1
+        th_ev = 2.0 if sec == SEC_FROZEN else _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp)
+        if mode != STUCK:
+            th_end = min(th_ev, 1.0)
+            a0 = K[0, BIT_SPEED]
+            a1 = _event(EV_ACCEL, P, tw, tT, mode, y, K, hh, th_end, ytmp, dtmp) if th_ev <= 1.0 else K[6, BIT_SPEED]
+            if (a0 > 0.0 and a1 < 0.0) or (a0 < 0.0 and a1 > 0.0):
+                th_x = _locate(EV_ACCEL, P, tw, tT, mode, y, K, hh, 0.0, a0, th_end, a1, ytmp, dtmp)
+                _dense(y, K, hh, th_x, ytmp)
+                if a0 < 0.0:
+                    wmin = min(wmin, ytmp[BIT_SPEED])
+                    dipped = True
+                else:
+                    wmax = max(wmax, ytmp[BIT_SPEED])
+                    if sec == SEC_MAX and dipped:
+                        nr += 1
+                        dipped = False
+                        if nr == nret:
+                            _step(P, tw, tT, mode, y, th_x * hh, K, yt, ynew)
+                            t += th_x * hh
+                            y[:] = ynew
+                            status = 0
+                            break
+        if th_ev <= 1.0:
+            hev = th_ev * hh
+            _step(P, tw, tT, mode, y, hev, K, yt, ynew)
+            if mode == STUCK:
+                stuck += hev
+            t += hev
+            y[:] = ynew
+            m_old = mode
+            mode = _new_mode(P, tw, tT, mode, y, Ts)
+            if nev < ev.shape[0]:
+                ev[nev, 0] = t
+                ev[nev, 1] = m_old
+                ev[nev, 2] = mode
+                ev[nev, 3:] = y
+            nev += 1
+            if m_old != STUCK:
+                wmin = min(wmin, 0.0)
+                dipped = True
+            rhs(P, tw, tT, mode, y, K, 0)
+            h = hh
+            if sec == SEC_BREAK and m_old == STUCK:
+                nr += 1
+                if nr == nret:
+                    status = 0
+                    break
+            continue
+        if mode == STUCK:
+            stuck += hh
+        t += hh
+        for i in range(NS):
+            y[i] = ynew[i]
+            K[0, i] = K[6, i]
+        if mode != STUCK:
+            wmin = min(wmin, y[BIT_SPEED])
+            wmax = max(wmax, y[BIT_SPEED])
+        h = 10.0 * hh if err == 0.0 else hh * min(10.0, max(0.2, 0.9 * err ** -0.2))
+    if timed and status == 2 and t >= t_stop:
+        status = 0
+    out[:NS] = y
+    out[FL_T] = t
+    out[FL_MODE] = mode
+    out[FL_STUCK] = stuck
+    out[FL_MIN] = wmin
+    out[FL_MAX] = wmax
+    out[FL_NEV] = nev
+    out[FL_STATUS] = status
