@@ -5,6 +5,7 @@ Public API (everything else is internal)::
     load_config, Config            parameters from TOML files or dicts, with units
     simulate, metrics              one run and its steady-state metrics
     bifurcation, stick_slip_map    sweeps over one or two config keys
+    periodic_orbit, continuation   periodic orbits, Floquet multipliers, complete bifurcation diagrams
     sensitivity                    one-at-a-time, Morris and Sobol analyses
     read_measurement, measured_metrics, identify   measured rig data
 """
@@ -14,11 +15,13 @@ from .config import Config, load_config
 from .errors import ConfigError, DataError, StickSlipError
 from .experiment import identify, measured_metrics, read_measurement
 from .metrics import metrics
+from .orbits import continuation, periodic_orbit
 from .sensitivity import sensitivity
 from .sweep.bifurcation import bifurcation
 from .sweep.maps import stick_slip_map
 from .simulate import simulate
 
 __all__ = ["Config", "load_config", "simulate", "metrics", "bifurcation", "stick_slip_map", "sensitivity",
+           "periodic_orbit", "continuation",
            "read_measurement", "measured_metrics", "identify", "ConfigError", "DataError", "StickSlipError"]
 __version__ = "0.1.0"

@@ -1072,6 +1072,7 @@ SEC_TIME = 0  # integrate to t_stop, switching modes at events
 SEC_MAX = 1  # stop at the n-th maximum of the bit speed (the Poincaré section of the cycle tests)
 SEC_BREAK = 2  # stop at the n-th breakaway (stuck → slipping)
 SEC_FROZEN = 3  # integrate to t_stop in the initial mode, no events (one smooth mode segment)
+SEC_MAX_SLIP = 4  # as SEC_MAX, but in the initial slip mode throughout (the smooth slip flow)
 # flow summary: final state, then these entries
 FL_T, FL_MODE, FL_STUCK, FL_MIN, FL_MAX, FL_NEV, FL_STATUS = range(NS, NS + 7)
 NFL = NS + 7
@@ -1082,7 +1083,8 @@ def flow(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, out, ev):
     """Integrate from ``y0`` in ``mode0`` (or AUTO) until the ``nret``-th return to a section.
 
     ``sec``: SEC_MAX (a maximum of the bit speed preceded by a minimum or a stop since the start or
-    the last return), SEC_BREAK (a breakaway), SEC_TIME / SEC_FROZEN (the time ``t_stop``, with or
+    the last return), SEC_MAX_SLIP (the same in the initial slip mode, events ignored: the smooth
+    slip flow, whose orbits are true orbits while their least bit speed is positive), SEC_BREAK (a breakaway), SEC_TIME / SEC_FROZEN (the time ``t_stop``, with or
     without mode switches). ``t_stop`` also bounds the sections' search. The final point of a
     section is recomputed by a Runge–Kutta step of exactly its length, like every event, so it
     depends smoothly on ``y0``. ``out`` (NFL): the final state, its time, mode, the time spent
@@ -1125,7 +1127,7 @@ def flow(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, out, ev):
             h = hh * max(0.2, 0.9 * err ** -0.2)
             continue
         nsteps += 1
-        th_ev = 2.0 if sec == SEC_FROZEN else _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp)
+        th_ev = 2.0 if (sec == SEC_FROZEN or sec == SEC_MAX_SLIP) else _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp)
         if mode != STUCK:
             th_end = min(th_ev, 1.0)
             a0 = K[0, BIT_SPEED]
@@ -1138,7 +1140,7 @@ def flow(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, out, ev):
                     dipped = True
                 else:
                     wmax = max(wmax, ytmp[BIT_SPEED])
-                    if sec == SEC_MAX and dipped:
+                    if (sec == SEC_MAX or sec == SEC_MAX_SLIP) and dipped:
                         nr += 1
                         dipped = False
                         if nr == nret:

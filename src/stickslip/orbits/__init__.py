@@ -1,0 +1,12 @@
+"""Periodic orbits, their stability, and complete bifurcation diagrams (issue 11).
+
+``periodic_orbit`` shoots on the Poincaré section at maxima of the bit speed with the exact
+event-driven integrator (the engine's generic ``flow`` entry point), so it works for every model;
+``continuation`` follows equilibria and periodic orbits by pseudo-arclength and locates Hopf
+points, folds, grazing and period doubling.
+"""
+
+from .continuation import continuation
+from .shooting import PeriodicOrbit, periodic_orbit
+
+__all__ = ["periodic_orbit", "PeriodicOrbit", "continuation"]
