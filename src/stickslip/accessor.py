@@ -23,7 +23,7 @@ class StickSlipAccessor:
     @property
     def kind(self) -> str:
         """``"run"``, ``"measurement"``, ``"bifurcation"``, ``"map"``, ``"experimental bifurcation"``,
-        ``"numerical bifurcation"`` or ``"sensitivity"``: the dataset's ``stickslip_kind``
+        ``"numerical bifurcation"``, ``"sensitivity"`` or ``"continuation"``: the dataset's ``stickslip_kind``
         attribute, checked against its ``stickslip_schema`` (:func:`stickslip.io.result_kind`).
         Raises :class:`~stickslip.errors.DataError` for a dataset that is not a stickslip result."""
         from .io import result_kind
@@ -33,7 +33,7 @@ class StickSlipAccessor:
     def plot(self, path=None, **kw):
         """Draw the dataset's standard figure; with ``path``, also save it (PNG). Returns the figure
         (for a run: the list of written paths when ``path`` is a prefix, else the time-series figure)."""
-        from .plotting import experiment, runs, sensitivity, sweeps
+        from .plotting import experiment, orbits, runs, sensitivity, sweeps
 
         ds, kind = self._ds, self.kind
         if kind == "run":
@@ -48,6 +48,7 @@ class StickSlipAccessor:
             "measurement": experiment.plot_analysis,
             "experimental bifurcation": experiment.plot_bifurcation_comparison,
             "numerical bifurcation": experiment.plot_bifurcation_comparison,
+            "continuation": orbits.plot_continuation,
         }[kind](ds, **kw)
         if path is not None:
             from .io import save_figure

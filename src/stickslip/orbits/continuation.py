@@ -127,17 +127,17 @@ def continuation(cfg, key, start, stop):
     ``special_branch``)."""
     from .dataset import to_dataset
 
-    a, b, units = _values(cfg, key, start, stop)
+    a, b, dim = _values(cfg, key, start, stop)
     fam, brs = branches(cfg, key, a, b)
-    return to_dataset(fam, brs, units)
+    return to_dataset(fam, brs, dim)
 
 
 def _values(cfg, key, start, stop):
-    from ..sweep.values import key_units, sweep_values
+    from ..sweep.values import sweep_values
 
     _flow.parameter_setter(cfg, key)
     a = sweep_values(cfg, key, [start], "--from")[0][0]
     b, dim = sweep_values(cfg, key, [stop], "--to")
     if a == b[0]:
         raise ConfigError("--to", "continuation needs start != stop")
-    return float(a), float(b[0]), key_units(dim)
+    return float(a), float(b[0]), dim

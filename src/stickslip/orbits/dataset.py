@@ -26,7 +26,7 @@ def _dedupe(special, tol):
     return out
 
 
-def to_dataset(fam, brs, units):
+def to_dataset(fam, brs, dim):
     """Points of every branch along ``point``; special points along ``special``."""
     cols = {k: [] for k in ("branch", "kind", "stable", "value", *POINT_VARS)}
     special = []
@@ -40,7 +40,10 @@ def to_dataset(fam, brs, units):
                 cols[k].append(float(rec[k]))
         special += [(kind, fam.p(z), b) for kind, z, _ in br.special]
     special = _dedupe(special, 1e-9 * fam.span)
+    from ..sweep.values import key_units
+
     key = fam.key
+    units = key_units(dim)
     ds = xr.Dataset(
         {"branch": ("point", np.array(cols["branch"], dtype=np.int64)),
          "kind": ("point", np.array(cols["kind"], dtype=str)),
@@ -51,7 +54,7 @@ def to_dataset(fam, brs, units):
          "special_value": ("special", np.array([s[1] for s in special], dtype=float),
                            {"units": units, "long_name": f"{key} at the special point"}),
          "special_branch": ("special", np.array([s[2] for s in special], dtype=np.int64))},
-        attrs={"title": f"continuation in {key}", "parameter": key, "start": fam.p0, "stop": fam.p1,
+        attrs={"title": f"continuation in {key}", "parameter": key, "dimension": dim, "start": fam.p0, "stop": fam.p1,
                "branch_ends": ";".join(f"{b}:{br.problem.kind}:{br.end}" for b, br in enumerate(brs))},
     )
     from ..io import tag

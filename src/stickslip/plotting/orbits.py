@@ -1,0 +1,73 @@
+"""The continuation diagram in the paper's style: stable branches solid, unstable dashed, special
+points marked; optionally over a brute-force bifurcation result."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+__all__ = ["plot_continuation"]
+
+RPM = 30.0 / math.pi
+MARKERS = {"hopf": ("s", "C2", "Hopf"), "fold": ("D", "C1", "fold"), "grazing": ("^", "C3", "grazing"),
+           "period_doubling": ("v", "C4", "period doubling")}
+
+
+def _runs(mask):
+    """(start, stop) index ranges of equal values in a boolean array (stop inclusive of the joint)."""
+    edges = np.flatnonzero(np.diff(mask.astype(int))) + 1
+    bounds = np.concatenate([[0], edges, [len(mask)]])
+    return [(a, min(b + 1, len(mask))) for a, b in zip(bounds[:-1], bounds[1:])]
+
+
+def _branch_lines(ax, x, d, color):
+    st = d["stable"].values.astype(bool)
+    for a, b in _runs(st):
+        ls = "-" if st[a] else "--"
+        for var in ("bit_speed_max", "bit_speed_min"):
+            ax.plot(x[a:b], d[var].values[a:b] * RPM, ls=ls, color=color, lw=1.4)
+
+
+def plot_continuation(ds, ax=None, *, overlay=None, title=None):
+    """Max and min bit speed of every branch against the varied key; returns the figure."""
+    import matplotlib.pyplot as plt
+    from matplotlib.lines import Line2D
+
+    from ..sweep.values import display_units
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(7.5, 4.8), constrained_layout=True)
+    else:
+        fig = ax.figure
+    key = ds.attrs["parameter"]
+    unit, factor = display_units(ds.attrs.get("dimension", ""), ds[key].values)
+    if overlay is not None:
+        from .sweeps import plot_bifurcation
+
+        plot_bifurcation(overlay, ax=ax, legend=False)
+    handles = []
+    for b in np.unique(ds.branch.values):
+        d = ds.isel(point=np.flatnonzero(ds.branch.values == b))
+        color = "k" if d.kind.values[0] == "equilibrium" else ("C0" if d.stick_fraction.values.max() > 0 else "C3")
+        _branch_lines(ax, d[key].values * factor, d, color)
+    for kind in np.unique(ds.special_kind.values):
+        m, c, label = MARKERS.get(str(kind), ("o", "C5", str(kind)))
+        sel = ds.special_kind.values == kind
+        for v, b in zip(ds.special_value.values[sel], ds.special_branch.values[sel]):
+            d = ds.isel(point=np.flatnonzero(ds.branch.values == b))
+            i = int(np.argmin(np.abs(d[key].values - v)))
+            for var in ("bit_speed_max", "bit_speed_min"):
+                ax.plot(v * factor, d[var].values[i] * RPM, m, color=c, ms=7, mec="k", zorder=6)
+        handles.append(Line2D([], [], ls="", marker=m, color=c, mec="k", label=label))
+    handles = [Line2D([], [], color="k", label="steady rotation"),
+               Line2D([], [], color="C3", label="slip orbit (max, min)"),
+               Line2D([], [], color="C0", label="stick-slip orbit (max, min)"),
+               Line2D([], [], color="0.4", ls="--", label="unstable")] + handles
+    ax.axhline(0.0, color="0.3", lw=0.6)
+    ax.set_xlabel(f"{key} ({unit})" if unit else key)
+    ax.set_ylabel("bit speed (rpm)")
+    ax.set_title(title or f"Continuation: bit speed vs {key}")
+    ax.grid(alpha=0.3)
+    ax.legend(handles=handles, fontsize=8, loc="upper left", framealpha=0.9)
+    return fig
