@@ -6,6 +6,7 @@ Public API (everything else is internal)::
     simulate, metrics              one run and its steady-state metrics
     bifurcation, stick_slip_map    sweeps over one or two config keys
     periodic_orbit, continuation   periodic orbits, Floquet multipliers, complete bifurcation diagrams
+    basins                         basins of attraction of the initial state, with the separatrix
     sensitivity                    one-at-a-time, Morris and Sobol analyses
     read_measurement, measured_metrics, identify   measured rig data
 """
@@ -15,13 +16,13 @@ from .config import Config, load_config
 from .errors import ConfigError, DataError, StickSlipError
 from .experiment import identify, measured_metrics, read_measurement
 from .metrics import metrics
-from .orbits import continuation, periodic_orbit
+from .orbits import basins, continuation, periodic_orbit
 from .sensitivity import sensitivity
 from .sweep.bifurcation import bifurcation
 from .sweep.maps import stick_slip_map
 from .simulate import simulate
 
 __all__ = ["Config", "load_config", "simulate", "metrics", "bifurcation", "stick_slip_map", "sensitivity",
-           "periodic_orbit", "continuation",
+           "periodic_orbit", "continuation", "basins",
            "read_measurement", "measured_metrics", "identify", "ConfigError", "DataError", "StickSlipError"]
 __version__ = "0.1.0"

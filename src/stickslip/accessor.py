@@ -23,7 +23,7 @@ class StickSlipAccessor:
     @property
     def kind(self) -> str:
         """``"run"``, ``"measurement"``, ``"bifurcation"``, ``"map"``, ``"experimental bifurcation"``,
-        ``"numerical bifurcation"``, ``"sensitivity"`` or ``"continuation"``: the dataset's ``stickslip_kind``
+        ``"numerical bifurcation"``, ``"sensitivity"``, ``"continuation"`` or ``"basins"``: the dataset's ``stickslip_kind``
         attribute, checked against its ``stickslip_schema`` (:func:`stickslip.io.result_kind`).
         Raises :class:`~stickslip.errors.DataError` for a dataset that is not a stickslip result."""
         from .io import result_kind
@@ -49,6 +49,7 @@ class StickSlipAccessor:
             "experimental bifurcation": experiment.plot_bifurcation_comparison,
             "numerical bifurcation": experiment.plot_bifurcation_comparison,
             "continuation": orbits.plot_continuation,
+            "basins": orbits.plot_basins,
         }[kind](ds, **kw)
         if path is not None:
             from .io import save_figure

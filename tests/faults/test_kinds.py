@@ -40,6 +40,8 @@ def test_every_producer_tags_its_result(comparison):
                                  progress=False),
         "experimental bifurcation": exp,
         "numerical bifurcation": num,
+        "continuation": ss.continuation(FULL, "top_drive.speed", "40rpm", "50rpm"),
+        "basins": ss.basins(FULL, x=("twist", "10:20:2"), y=("bit_speed", "0:10:2")),
     }
     assert set(produced) | {"sensitivity"} == set(KINDS)
     for kind, ds in produced.items():

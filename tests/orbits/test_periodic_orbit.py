@@ -110,3 +110,25 @@ def test_navarro_lopez_multipliers_match_finite_differences_of_the_return_map(na
 def test_no_orbit_from_a_steady_config_is_a_user_error(full_scale):
     with pytest.raises(ss.ConfigError, match="guess"):
         ss.periodic_orbit(full_scale.replace({"top_drive.speed": "200 rpm"}))
+
+
+@pytest.mark.parametrize("which", ["navarro_lopez", "full_scale"])
+def test_monodromy_through_the_events_matches_the_saltation_form(which, request):
+    from stickslip.orbits.saltation import saltation_monodromy
+
+    cfg = request.getfixturevalue(which)
+    if which == "navarro_lopez":
+        cfg = cfg.replace({"top_drive.torque": "5.5 kN*m"})
+    orbit = ss.periodic_orbit(cfg)
+    assert len(orbit.events) >= 2  # a stop and a breakaway per period
+    assert saltation_monodromy(cfg, orbit) == pytest.approx(orbit.monodromy, abs=1e-7)
+
+
+def test_test_rig_orbit_through_the_model_interface():
+    cfg = ss.load_config(ROOT / "examples" / "test_rig.toml")
+    m = ss.metrics(ss.simulate(cfg.replace({"simulation.rtol": 1e-11})))
+    orbit = ss.periodic_orbit(cfg)
+    assert m["regime"] == "stick-slip" and orbit.kind == "stick-slip"
+    assert orbit.period == pytest.approx(m["period"], rel=1e-6)
+    assert orbit.bit_speed_max == pytest.approx(m["bit_speed_max"], rel=1e-6)
+    assert orbit.stable == (orbit.largest_multiplier < 1.0)

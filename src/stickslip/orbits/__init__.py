@@ -6,7 +6,8 @@ event-driven integrator (the engine's generic ``flow`` entry point), so it works
 points, folds, grazing and period doubling.
 """
 
+from .basins import basins
 from .continuation import continuation
 from .shooting import PeriodicOrbit, periodic_orbit
 
-__all__ = ["periodic_orbit", "PeriodicOrbit", "continuation"]
+__all__ = ["periodic_orbit", "PeriodicOrbit", "continuation", "basins"]

@@ -125,8 +125,10 @@ def continuation(cfg, key, start, stop):
     ``period``, ``stick_fraction``, ``multiplier``) and the located special points along ``special``
     (``special_kind``: "hopf", "fold", "grazing", "period_doubling"; ``special_value``;
     ``special_branch``)."""
+    from ..config import load_config
     from .dataset import to_dataset
 
+    cfg = load_config(cfg)
     a, b, dim = _values(cfg, key, start, stop)
     fam, brs = branches(cfg, key, a, b)
     return to_dataset(fam, brs, dim)

@@ -63,14 +63,14 @@ class PeriodicOrbit:
         return float(np.max(np.abs(self.multipliers))) if len(self.multipliers) else 0.0
 
 
-def _ret(pt, x, y_ref, mode, m):
+def _ret(pt, x, y_ref, mode, m, sec=None):
     y = y_ref.copy()
     y[pt.idx] = x
-    y_end, out, _ = pt.flow(y, mode, pt.eng.SEC_MAX, m)
+    y_end, out, _ = pt.flow(y, mode, pt.eng.SEC_MAX if sec is None else sec, m)
     return y_end[pt.idx], out
 
 
-def return_jacobian(pt, y, mode, m=1, step=FD_STEP):
+def return_jacobian(pt, y, mode, m=1, step=FD_STEP, sec=None):
     """``DΠ`` over the dynamic states at the full state ``y``, by central differences."""
     n = len(pt.idx)
     J = np.empty((n, n))
@@ -80,7 +80,7 @@ def return_jacobian(pt, y, mode, m=1, step=FD_STEP):
         xp, xm = x.copy(), x.copy()
         xp[c] += d
         xm[c] -= d
-        J[:, c] = (_ret(pt, xp, y, mode, m)[0] - _ret(pt, xm, y, mode, m)[0]) / (2.0 * d)
+        J[:, c] = (_ret(pt, xp, y, mode, m, sec)[0] - _ret(pt, xm, y, mode, m, sec)[0]) / (2.0 * d)
     return J
 
 
@@ -118,12 +118,13 @@ def section_multipliers(pt, y, mode, DP):
     return np.linalg.eigvals(B.T @ DP @ B)
 
 
-def newton(pt, y, mode, m=1, tol=1e-10, maxit=25):
-    """Newton on ``Π(x) − x``; returns the converged section state (full) and its residual."""
+def newton(pt, y, mode, m=1, tol=1e-10, maxit=25, sec=None):
+    """Newton on ``Π(x) − x``; returns the converged section state (full) and its residual.
+    ``sec``: the engine's section (default SEC_MAX; SEC_MAX_SLIP for the smooth slip flow)."""
     x = y[pt.idx].copy()
     s = pt.sc[pt.idx]
     for _ in range(maxit):
-        px, _ = _ret(pt, x, y, mode, m)
+        px, _ = _ret(pt, x, y, mode, m, sec)
         r = px - x
         if np.max(np.abs(r) / s) < tol:
             y = y.copy()
@@ -131,7 +132,7 @@ def newton(pt, y, mode, m=1, tol=1e-10, maxit=25):
             return y, float(np.max(np.abs(r) / s))
         yy = y.copy()
         yy[pt.idx] = x
-        J = return_jacobian(pt, yy, mode, m) - np.eye(len(x))
+        J = return_jacobian(pt, yy, mode, m, sec=sec) - np.eye(len(x))
         dx = np.linalg.solve(J, -r)
         x = x + dx
     raise _flow.ReturnFailed("Newton on the return map did not converge")
@@ -222,6 +223,9 @@ def periodic_orbit(cfg, guess=None, *, returns=None, tol=1e-10):
     Works for stable and unstable orbits, with or without stick phases. Raises
     :class:`~stickslip.errors.ConfigError` (field ``guess``) when Newton finds no orbit there.
     """
+    from ..config import load_config
+
+    cfg = load_config(cfg)
     pt = _flow.point(cfg)
     y, mode, m = _guess_state(cfg, pt, guess)
     m = returns or m or _returns(pt, y, mode)

@@ -71,3 +71,34 @@ def plot_continuation(ds, ax=None, *, overlay=None, title=None):
     ax.grid(alpha=0.3)
     ax.legend(handles=handles, fontsize=8, loc="upper left", framealpha=0.9)
     return fig
+
+
+def plot_basins(ds, ax=None, *, title=None):
+    """Regime reached from each initial state, with the separatrix (the unstable slip orbit)."""
+    import matplotlib.pyplot as plt
+    from matplotlib.colors import ListedColormap
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+
+    from .sweeps import REGIME_COLORS
+
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(6.8, 5.0), constrained_layout=True)
+    else:
+        fig = ax.figure
+    xn, yn = ds.attrs["x"], ds.attrs["y"]
+    names = list(REGIME_COLORS)
+    codes = np.vectorize(lambda r: names.index(r) if r in names else names.index("unknown"))(ds.regime.values)
+    fx, fy = (RPM if ds[n].attrs.get("units") == "rad/s" else 1.0 for n in (xn, yn))
+    ax.pcolormesh(ds[xn].values * fx, ds[yn].values * fy, codes, cmap=ListedColormap(list(REGIME_COLORS.values())),
+                  vmin=-0.5, vmax=len(names) - 0.5, shading="nearest")
+    handles = [Patch(color=REGIME_COLORS[r], label=r) for r in names if (ds.regime.values == r).any()]
+    if f"separatrix_{xn}" in ds:
+        ax.plot(ds[f"separatrix_{xn}"].values * fx, ds[f"separatrix_{yn}"].values * fy, "k--", lw=1.6)
+        handles.append(Line2D([], [], color="k", ls="--", label="unstable slip orbit (separatrix)"))
+    ux, uy = ("rpm" if f == RPM else ds[n].attrs.get("units", "") for f, n in ((fx, xn), (fy, yn)))
+    ax.set_xlabel(f"initial {xn} ({ux})")
+    ax.set_ylabel(f"initial {yn} ({uy})")
+    ax.set_title(title or "Basins of attraction")
+    ax.legend(handles=handles, fontsize=8, loc="upper right", framealpha=0.9)
+    return fig
