@@ -19,6 +19,7 @@ __all__ = ["Branch", "follow", "corrector", "tangent", "LOCATE_TOL"]
 
 LOCATE_TOL = 1e-10
 NEWTON_TOL = 1e-9
+NOISE_TOL = 1e-7  # accepted Newton step when it stagnates at the noise level
 APPROACH = 1e-4  # step (scaled) within which an end point is located
 
 
@@ -37,6 +38,7 @@ class Branch:
 def corrector(prob, z_pred, t, maxit=10):
     """Newton on ``F(z) = 0, t·(z − z_pred) = 0``; returns (z, J at z, iterations)."""
     z = z_pred.copy()
+    last = np.inf
     for it in range(1, maxit + 1):
         try:
             f = prob.F(z)
@@ -52,8 +54,12 @@ def corrector(prob, z_pred, t, maxit=10):
         z = z + dz
         if not np.all(np.isfinite(z)):
             raise NoConvergence("non-finite")
-        if np.max(np.abs(dz)) < NEWTON_TOL:
-            return z, prob.jac(z) if np.max(np.abs(dz)) > 1e-13 else J, it
+        step = np.max(np.abs(dz))
+        # converged, or stagnating at the level of the integration noise (a strongly unstable orbit
+        # amplifies the integrator's rounding by its multiplier)
+        if step < NEWTON_TOL or (it >= 3 and step < NOISE_TOL and step > 0.5 * last):
+            return z, prob.jac(z), it
+        last = step
     raise NoConvergence("Newton did not converge")
 
 
@@ -152,6 +158,9 @@ def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, b
         for name in qa:
             if name not in skip and _crossed(qa, qb, name):
                 found = locate(prob, za, ta, qa[name], ds, qb[name], lambda p, n=name: p[3][n])
+                if name == "fold":  # the extreme parameter value (robust where the branch has a corner)
+                    cands = (found, (z, tb, rb, qb), br.points[-1])
+                    found = max(cands, key=lambda c: np.sign(ta[-1]) * c[0][-1])
                 br.special.append((name, found[0], found[2]))
                 if name in ends:
                     br.points.append(found)

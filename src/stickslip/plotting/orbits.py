@@ -102,3 +102,13 @@ def plot_basins(ds, ax=None, *, title=None):
     ax.set_title(title or "Basins of attraction")
     ax.legend(handles=handles, fontsize=8, loc="upper right", framealpha=0.9)
     return fig
+
+
+def overlay_window(ax, win, x_factor=RPM, y_factor=1e-3):
+    """Draw a :func:`~stickslip.orbits.window.bistable_window` result on a map's axes."""
+    yk = list(win.coords)[0]
+    yv = win[yk].values * y_factor
+    ax.plot(win.hopf.values * x_factor, yv, "-s", color="C2", ms=4, lw=1.6, label="Hopf (steady rotation stable to the right)")
+    ax.plot(win.stick_slip_end.values * x_factor, yv, "-D", color="C1", ms=4, lw=1.6,
+            label="end of stick-slip (fold)")
+    return ax
