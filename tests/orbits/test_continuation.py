@@ -80,3 +80,34 @@ def test_user_errors_name_the_field(argv, field, capsys):
     assert main(["continuation", str(FULL), *argv]) == 2
     err = capsys.readouterr().err.strip().splitlines()
     assert len(err) == 1 and err[0].startswith(f"stickslip: error: {field}")
+
+
+def _regime_from(cfg, y0):
+    """The regime a run of ``cfg`` settles on from the state ``y0`` (the batch engine)."""
+    from stickslip._kernel import layout as L
+    from stickslip._kernel.codes import regime_name
+    from stickslip.system import run_settings
+    from stickslip.orbits._flow import point
+
+    pt = point(cfg)
+    _, G = run_settings(cfg, stop=True, n=1)
+    G[:, L.G_INIT] = L.INIT_GIVEN
+    y0 = y0.copy()
+    pt.eng.impose(pt.P, y0)  # the new top speed
+    R = np.empty((1, pt.eng.NR))
+    pt.eng.run_batch(pt.P[None], pt.tw, pt.tT, y0[None], np.array([pt.eng.AUTO]), G, R)
+    return regime_name(R[0, L.R_REGIME])
+
+
+def test_stick_slip_ends_where_the_brute_force_engine_loses_it():
+    cfg = ss.load_config(FULL)
+    ds = ss.continuation(cfg, "top_drive.speed", "140 rpm", "155 rpm")
+    end = ds.special_value.values[np.isin(ds.special_kind.values, ["fold", "end"])]
+    assert end.size == 1 and 149.95 < end[0] * 30 / math.pi < 149.99
+    below = cfg.replace({"top_drive.speed": end[0] - 0.01 * math.pi / 30})
+    orbit = ss.periodic_orbit(below)
+    assert orbit.kind == "stick-slip" and orbit.stable
+    assert _regime_from(below, orbit.state) == "stick-slip"
+    # just past the end, the same state no longer returns to stick-slip
+    above = cfg.replace({"top_drive.speed": end[0] + 0.01 * math.pi / 30})
+    assert _regime_from(above, orbit.state) == "steady"

@@ -19,7 +19,7 @@ __all__ = ["Branch", "follow", "corrector", "tangent", "LOCATE_TOL"]
 
 LOCATE_TOL = 1e-10
 NEWTON_TOL = 1e-9
-NOISE_TOL = 1e-7  # accepted Newton step when it stagnates at the noise level
+NOISE_TOL = 1e-8  # Newton step accepted from the third iteration on (the noise of strongly unstable orbits)
 APPROACH = 1e-4  # step (scaled) within which an end point is located
 
 
@@ -38,7 +38,6 @@ class Branch:
 def corrector(prob, z_pred, t, maxit=10):
     """Newton on ``F(z) = 0, t·(z − z_pred) = 0``; returns (z, J at z, iterations)."""
     z = z_pred.copy()
-    last = np.inf
     for it in range(1, maxit + 1):
         try:
             f = prob.F(z)
@@ -57,9 +56,8 @@ def corrector(prob, z_pred, t, maxit=10):
         step = np.max(np.abs(dz))
         # converged, or stagnating at the level of the integration noise (a strongly unstable orbit
         # amplifies the integrator's rounding by its multiplier)
-        if step < NEWTON_TOL or (it >= 3 and step < NOISE_TOL and step > 0.5 * last):
+        if step < NEWTON_TOL or (it >= 3 and step < NOISE_TOL):
             return z, prob.jac(z), it
-        last = step
     raise NoConvergence("Newton did not converge")
 
 
@@ -131,6 +129,19 @@ def _distance_left(br, name):
     return abs(q2[name] / slope) if slope != 0.0 else np.inf
 
 
+def _mark_end(br, tol=1e-4):
+    """A branch the corrector cannot continue ends at its last point (a nonsmooth fold, e.g. the
+    end of a stick-slip orbit): a special point ``end``, if that point is the branch's extreme
+    parameter value and no fold was located there."""
+    if len(br.points) < 2:
+        return
+    z, t, rec, _ = br.points[-1]
+    ps = np.array([p[0][-1] for p in br.points])
+    extreme = z[-1] >= ps.max() if t[-1] > 0 else z[-1] <= ps.min()
+    if extreme and not any(k == "fold" and abs(zf[-1] - z[-1]) < tol for k, zf, _ in br.special):
+        br.special.append(("end", z, rec))
+
+
 def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, bounds=(0.0, 1.0),
            ends=("grazing",), skip=()):
     """Follow a branch from the point ``z0`` (on it) along ``t0``; stop at a bound of the scaled
@@ -149,6 +160,7 @@ def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, b
             ds *= 0.5
             if ds < ds_min:
                 br.end = "corrector failed"
+                _mark_end(br)
                 return br
             continue
         near = [n for n in qa if n in ends and n not in skip and _crossed(qa, qb, n)]
@@ -172,6 +184,6 @@ def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, b
             br.end = "bound"
             return br
         br.points.append((z, tb, rb, qb))
-        ds = min(ds * (1.5 if it <= 3 else 1.0 if it <= 5 else 0.5), ds_max)
+        ds = min(ds * (1.5 if it <= 3 else 1.2 if it <= 6 else 1.0 if it <= 8 else 0.5), ds_max)
     br.end = "max points"
     return br

@@ -43,10 +43,8 @@ def _bounds(fam):
     return (min(a, b), max(a, b))
 
 
-def _hopf_start(fam, z, rec, mode):
+def _hopf_start(fam, z, mode):
     """The first small orbit off a Hopf point, on the section, with its tangent."""
-    lam = rec["eigenvalues"]
-    fam_pt_y, pt = fam.state(z)
     J = EquilibriumProblem(fam, mode).jac(z)[:, :-1]
     w, V = np.linalg.eig(J)
     k = int(np.argmin(np.abs(w.real) + (np.abs(w.imag) < 1e-12) * 1e9))
@@ -110,7 +108,7 @@ def branches(cfg, key, start, stop):
             if kind != "hopf" or np.max(np.abs(rec["eigenvalues"].imag)) == 0.0:
                 continue
             try:
-                prob, z1, t1 = _hopf_start(fam, z, rec, eq.problem.mode)
+                prob, z1, t1 = _hopf_start(fam, z, eq.problem.mode)
             except NoConvergence:
                 continue
             brs += _orbit_branch(fam, prob, z1, t1)

@@ -11,7 +11,7 @@ __all__ = ["plot_continuation"]
 
 RPM = 30.0 / math.pi
 MARKERS = {"hopf": ("s", "C2", "Hopf"), "fold": ("D", "C1", "fold"), "grazing": ("^", "C3", "grazing"),
-           "period_doubling": ("v", "C4", "period doubling")}
+           "period_doubling": ("v", "C4", "period doubling"), "end": ("o", "C1", "branch end")}
 
 
 def _runs(mask):
