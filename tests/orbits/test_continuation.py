@@ -111,3 +111,18 @@ def test_stick_slip_ends_where_the_brute_force_engine_loses_it():
     # just past the end, the same state no longer returns to stick-slip
     above = cfg.replace({"top_drive.speed": end[0] + 0.01 * math.pi / 30})
     assert _regime_from(above, orbit.state) == "steady"
+
+
+def test_test_rig_branches_through_the_model_interface():
+    cfg = ss.load_config(ROOT / "examples" / "test_rig.toml")
+    ds = ss.continuation(cfg, "motor.voltage", "12.8 V", "8 V")  # from the config's stick-slip down
+    assert ds["motor.voltage"].attrs["units"] == "V"
+    assert set(ds.kind.values) == {"equilibrium", "periodic"}
+    per = ds.isel(point=np.flatnonzero(ds.kind.values == "periodic"))
+    v = per["motor.voltage"].values
+    i = int(np.argmin(v))
+    assert v[i] == pytest.approx(8.0, abs=1e-8)  # the branch's end located on the bound
+    m = ss.metrics(ss.simulate(cfg.replace({"motor.voltage": 8.0, "simulation.rtol": 1e-11})))
+    assert m["regime"] == "stick-slip"
+    assert per.period.values[i] == pytest.approx(m["period"], rel=1e-6)
+    assert per.bit_speed_max.values[i] == pytest.approx(m["bit_speed_max"], rel=1e-6)
