@@ -22,6 +22,7 @@ test: $(STAMP)
 	$(PY) -m pytest -q
 
 bench: $(STAMP)
+	$(PY) benchmarks/engine.py
 	$(PY) benchmarks/sweep.py
 
 clean:

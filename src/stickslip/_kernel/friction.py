@@ -49,7 +49,7 @@ def dynamic_torque(P, o, tw, tT, speed):
     return _interp(speed, tw, tT)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def _interp(x, xp, fp):
     """Linear interpolation in an ascending table, constant beyond its ends (as ``np.interp``)."""
     n = xp.shape[0]
@@ -68,7 +68,7 @@ def _interp(x, xp, fp):
     return fp[lo] + (fp[hi] - fp[lo]) * (x - xp[lo]) / (xp[hi] - xp[lo])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def static_torque(P, o):
     """Static friction limit (N·m): the largest torque a stuck contact holds."""
     return P[o + F_TS]

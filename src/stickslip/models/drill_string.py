@@ -44,24 +44,24 @@ TOP_MODES = {"torque": TOP_TORQUE, "speed": TOP_SPEED, "pi": TOP_PI}
 
 
 # ------------------------------------------------------------------ kernel (see models.base)
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def string_torque(P, y):
     """Torque the string transmits to the bit (N·m): ``k (φ2 − φ1) + Cs (Ω2 − Ω1)``."""
     return P[K] * y[X] + P[CS] * (y[W2] - y[W1])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def stuck_torque(P, tw, tT, y):
     """Torque a stuck bit (Ω1 = 0) must hold (N·m)."""
     return P[K] * y[X] + P[CS] * y[W2]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def static_torque(P):
     return _static(P, F0)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def top_torque(P, y):
     """Driving torque at the top (N·m): STOR, the PI output, or the speed-mode reaction."""
     top = int(P[TOP])
@@ -72,7 +72,7 @@ def top_torque(P, y):
     return P[C2] * y[W2] + string_torque(P, y)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
     """Friction torque on the bit (N·m) in ``mode`` (stuck: it balances the string)."""
     if mode == STUCK:

@@ -36,22 +36,22 @@ NP = F0 + NF
 
 
 # ------------------------------------------------------------------ kernel (see models.base)
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def string_torque(P, y):
     return P[K] * y[X] + P[CS] * (y[W2] - y[W1])
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def stuck_torque(P, tw, tT, y):
     return P[K] * y[X] + P[CS] * y[W2]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def static_torque(P):
     return _static(P, F0)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
     if mode == STUCK:
         return stuck_torque(P, tw, tT, y)
