@@ -24,7 +24,7 @@ __all__ = [
     "polar_moment", "shear_modulus", "Tube", "Coulomb", "Pavone", "Table", "DrillString", "TestRig",
 ]
 
-TOP_MODES = ("torque", "speed", "pi")
+TOP_MODES = ("torque", "speed", "pi", "soft_torque", "z_torque", "linear")
 
 
 def polar_moment(outer_diameter: float, inner_diameter: float) -> float:
@@ -199,7 +199,8 @@ class DrillString:
     """Lumped 2-DOF torsional drill string (paper eq. 1), SI.
 
     bit_inertia J1 (kg·m²), top_inertia J2 (kg·m²), stiffness k (N·m/rad), bit_damping C1,
-    string_damping Cs, top_damping C2 (N·m·s/rad); top_mode "torque" | "speed" | "pi";
+    string_damping Cs, top_damping C2 (N·m·s/rad); top_mode "torque" | "speed" | "pi" | "soft_torque" |
+    "z_torque" | "linear" (the controller itself: ``drive``, see stickslip.models.top_drive);
     surface_torque (N·m), surface_speed (rad/s), kp (N·m·s/rad), ki (N·m/rad); friction law;
     stiffness_ratio K_DP/K_BHA (NaN unless built from geometry).
     """
@@ -217,6 +218,7 @@ class DrillString:
     kp: float = 0.0
     ki: float = 0.0
     stiffness_ratio: float = math.nan
+    drive: object = None  # the packed top drive (stickslip.models.top_drive.TopDrive), from a config
 
     model = "drill_string"
 

@@ -26,6 +26,7 @@ DIMENSIONS = {
     "pressure": "Pa",
     "force": "N",
     "torque": "N*m",
+    "torque_rate": "N*m/s",
     "stiffness": "N*m/rad",
     "inertia": "kg*m**2",
     "angular_speed": "rad/s",

@@ -103,7 +103,7 @@ def _error_norm(y, ynew, K, h, rtol, sc):
         e = h * (E1 * K[0, i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i] + E7 * K[6, i])
         d = rtol * max(abs(y[i]), abs(ynew[i]), sc[i])
         s += (e / d) ** 2
-    return math.sqrt(s / NS)
+    return math.sqrt(s / NORM_STATES)
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -27,20 +27,25 @@ from ..config import COMMON, TUBE, _derived, _either, _tube, _tube_partial
 from ..errors import ConfigError
 from ..params import DrillString, _positive, check_poisson, shear_modulus
 from . import register
+from . import top_drive as td
 from .base import Model, Variable
 
 # ---- states
-PHI, X, W1, W2, E = 0, 1, 2, 3, 4
-NS = 5
+PHI, X, W1, W2 = 0, 1, 2, 3
+Z0 = 4  # the top drive's states (models.top_drive): Z0 = ∫(Ω_ref − Ω2) dt in PI mode
+NS = Z0 + td.NSTATES
+NORM_STATES = 5  # the error norm's average runs over the paper model's five states (unchanged runs)
 BIT_ANGLE = PHI
 BIT_SPEED = W1
 NOUT = 2  # bit torque, surface torque
 # ---- parameters
-J1, J2, K, C1, CS, C2, TOP, T2, W, KP, KI = range(11)
-F0 = 11  # friction block
+J1, J2, K, C1, CS, C2 = range(6)
+TD0 = 6  # top-drive block
+F0 = TD0 + td.NTD  # friction block
 NP = F0 + NF
-TOP_TORQUE, TOP_SPEED, TOP_PI = 0, 1, 2
-TOP_MODES = {"torque": TOP_TORQUE, "speed": TOP_SPEED, "pi": TOP_PI}
+TOP_TORQUE, TOP_SPEED, TOP_PI = td.MODE_TORQUE, td.MODE_SPEED, td.MODE_PI
+TOP_MODES = dict(td.MODES)
+KERNEL_DEPENDENCIES = (td,)
 
 
 # ------------------------------------------------------------------ kernel (see models.base)
@@ -63,13 +68,10 @@ def static_torque(P):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def top_torque(P, y):
-    """Driving torque at the top (N·m): STOR, the PI output, or the speed-mode reaction."""
-    top = int(P[TOP])
-    if top == TOP_TORQUE:
-        return P[T2]
-    if top == TOP_PI:
-        return P[KP] * (P[W] - y[W2]) + P[KI] * y[E]
-    return P[C2] * y[W2] + string_torque(P, y)
+    """Driving torque at the top (N·m): the drive's (models.top_drive), or the speed-mode reaction."""
+    if td.imposes_speed(P, TD0):
+        return P[C2] * y[W2] + string_torque(P, y)
+    return td.drive_torque(P, TD0, y, Z0, y[W2], string_torque(P, y))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -91,13 +93,11 @@ def rhs(P, tw, tT, mode, y, D, j):
         D[j, PHI] = y[W1]
         D[j, W1] = (ts - P[C1] * y[W1] - bit_torque(P, tw, tT, mode, y)) / P[J1]
     D[j, X] = y[W2] - y[W1]
-    top = int(P[TOP])
-    if top == TOP_SPEED:
+    td.derivatives(P, TD0, y, Z0, y[W2], ts, D, j)
+    if td.imposes_speed(P, TD0):
         D[j, W2] = 0.0
-        D[j, E] = 0.0
         return
-    D[j, W2] = (top_torque(P, y) - P[C2] * y[W2] - ts) / P[J2]
-    D[j, E] = P[W] - y[W2] if top == TOP_PI else 0.0
+    D[j, W2] = (td.drive_torque(P, TD0, y, Z0, y[W2], ts) - P[C2] * y[W2] - ts) / P[J2]
 
 
 @njit(cache=True, error_model="numpy")
@@ -117,22 +117,31 @@ def scales(P, tw, tT, w_nom, sc):
     sc[X] = sx
     sc[W1] = sw
     sc[W2] = sw
-    sc[E] = Ts / P[KI] if (int(P[TOP]) == TOP_PI and Ts > 0) else 1.0
+    td.scales(P, TD0, Ts, sc, Z0)
     return math.sqrt(P[J1] / k)
 
 
 @njit(cache=True, error_model="numpy")
 def speed_range(P, tw, tT):
-    """Speed and PI modes impose the speed; torque mode: STOR = (C1 + C2) Ω + T_dyn(Ω) on
-    [0, |STOR| / (C1 + C2)]."""
-    if int(P[TOP]) != TOP_TORQUE:
-        return P[W], P[W]
-    return 0.0, abs(P[T2]) / max(P[C1] + P[C2], 1e-300)
+    """Speed mode and controllers that integrate the speed error impose the speed; torque mode:
+    STOR = (C1 + C2) Ω + T_dyn(Ω) on [0, |STOR| / (C1 + C2)]; a controller of static gains
+    (``linear`` without an integrator) droops: its balance on [0, Ω_ref]."""
+    kind = td.steady_kind(P, TD0)
+    if td.imposes_speed(P, TD0) or kind == td.STEADY_IMPOSED:
+        return td.speed(P, TD0), td.speed(P, TD0)
+    if kind == td.STEADY_TORQUE:
+        return 0.0, abs(P[TD0 + td.T_T]) / max(P[C1] + P[C2], 1e-300)
+    return 0.0, abs(td.speed(P, TD0))
 
 
 @njit(cache=True, error_model="numpy")
 def speed_balance(P, tw, tT, w):
-    return P[T2] - (P[C1] + P[C2]) * w - dynamic_torque(P, F0, tw, tT, abs(w))
+    if td.steady_kind(P, TD0) == td.STEADY_TORQUE:
+        return P[TD0 + td.T_T] - (P[C1] + P[C2]) * w - dynamic_torque(P, F0, tw, tT, abs(w))
+    ts = math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)), w) + P[C1] * w
+    ge, gt = td.steady_gains(P, TD0)
+    drive = td.saturate(P, TD0, ge * (td.speed(P, TD0) - w) + gt * ts)
+    return drive - P[C2] * w - ts
 
 
 @njit(cache=True, error_model="numpy")
@@ -143,28 +152,29 @@ def fill_steady(P, tw, tT, w, y):
     y[W2] = w
     if w != 0.0:
         y[X] = (math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)), w) + P[C1] * w) / P[K]
-    if int(P[TOP]) == TOP_PI:
-        y[E] = (P[C2] * w + P[K] * y[X]) / P[KI]
+    if not td.imposes_speed(P, TD0):
+        ts = string_torque(P, y)
+        td.fill_steady(P, TD0, y, Z0, w, ts, P[C2] * w + ts)
 
 
 @njit(cache=True, error_model="numpy")
 def impose(P, y):
-    if int(P[TOP]) == TOP_SPEED:
-        y[W2] = P[W]
+    if td.imposes_speed(P, TD0):
+        y[W2] = td.speed(P, TD0)
 
 
 @njit(cache=True, error_model="numpy")
 def dynamic_states(P, idx):
-    top = int(P[TOP])
     idx[0] = X
     idx[1] = W1
     n = 2
-    if top != TOP_SPEED:
+    if not td.imposes_speed(P, TD0):
         idx[n] = W2
         n += 1
-    if top == TOP_PI:
-        idx[n] = E
-        n += 1
+    for i in range(td.NSTATES):
+        if td.active_state(P, TD0, i):
+            idx[n] = Z0 + i
+            n += 1
     return n
 
 
@@ -176,8 +186,7 @@ SCHEMA = {
     "damping": {"bit": "rotational_damping", "mud_damping_factor": "damping_per_length",
                 "string": "rotational_damping", "structural_damping_ratio": "dimensionless",
                 "top": "rotational_damping"},
-    "top_drive": {"inertia": "inertia", "mode": "choice", "torque": "torque", "speed": "angular_speed",
-                  "kp": "gain_torque_per_speed", "ki": "gain_torque_per_angle"},
+    "top_drive": dict(td.SCHEMA),
     **COMMON,
 }
 
@@ -218,19 +227,51 @@ def build(cfg) -> DrillString:
         ratio = float(ratio) if ratio.ndim == 0 else ratio
     C1_, Cs_ = _damping(cfg, k, J1_)
     mode = cfg.get("top_drive.mode")
-    kw = dict(top_mode=mode, bit_damping=C1_, string_damping=Cs_, top_damping=cfg.get("damping.top", 0.0))
-    if mode == "torque":
-        kw["surface_torque"] = cfg.require("top_drive.torque", "top_drive.mode = 'torque'")
-    else:
-        kw["surface_speed"] = cfg.require("top_drive.speed", f"top_drive.mode = '{mode}'")
-    if mode == "pi":
-        kw["kp"] = cfg.require("top_drive.kp", "top_drive.mode = 'pi'")
-        kw["ki"] = cfg.require("top_drive.ki", "top_drive.mode = 'pi'")
     J2_ = cfg.get("top_drive.inertia")
     if J2_ is None:
         J2_ = math.nan if mode == "speed" else cfg.require("top_drive.inertia", f"top_drive.mode = '{mode}'")
+    drive = td.build(cfg, _String(cfg, k, J1_, J2_))
+    kw = dict(top_mode=mode, bit_damping=C1_, string_damping=Cs_, top_damping=cfg.get("damping.top", 0.0),
+              drive=drive, surface_torque=drive.entries.get(td.T_T, 0.0),
+              surface_speed=drive.entries.get(td.T_W, 0.0), kp=drive.gains.get("kp", 0.0),
+              ki=drive.gains.get("ki", 0.0))
     return DrillString(bit_inertia=J1_, top_inertia=J2_, stiffness=k, friction=cfg.friction,
                        stiffness_ratio=ratio, **kw)
+
+
+class _String:
+    """What the top-drive tunings need from the 2-DOF string (lazily: only asked for when used)."""
+
+    def __init__(self, cfg, k, J1_, J2_):
+        self.cfg, self.k, self.J1, self.inertia = cfg, k, J1_, J2_
+
+    def w1(self):
+        """The string's one torsional mode with the top held: ω1 = √(k/J1) (rad/s)."""
+        return np.sqrt(self.k / self.J1)
+
+    def zeta(self):
+        return impedance(self.cfg)
+
+
+def impedance(cfg):
+    """Characteristic impedance ζ = J√(Gρ) of the drill pipe (the top section; N·m·s/rad).
+
+    The 2-DOF model has no wave in it: ζ is that of the pipe its stiffness stands for, from the
+    [drill_pipe] geometry and material; a lumped config gives it as ``top_drive.impedance``.
+    """
+    keys = ("drill_pipe.outer_diameter", "drill_pipe.inner_diameter", "drill_pipe.density",
+            "drill_pipe.youngs_modulus", "drill_pipe.poisson_ratio")
+    missing = [key for key in keys if not cfg.has(key)]
+    if missing:
+        if cfg.has("top_drive.impedance"):
+            return cfg.get("top_drive.impedance")
+        raise ConfigError(missing[0], "needed for the pipe's characteristic impedance ζ = J√(Gρ) (give the "
+                                      "drill-pipe geometry and material, or top_drive.impedance)")
+    from ..params import polar_moment
+
+    G = shear_modulus(cfg.get("drill_pipe.youngs_modulus"), cfg.get("drill_pipe.poisson_ratio"))
+    J = polar_moment(cfg.get("drill_pipe.outer_diameter"), cfg.get("drill_pipe.inner_diameter"))
+    return J * np.sqrt(G * cfg.get("drill_pipe.density"))
 
 
 def _damping(cfg, k, J1_):
@@ -258,12 +299,9 @@ def pack(p: DrillString, n: int):
     P[:, C1] = p.bit_damping
     P[:, CS] = p.string_damping
     P[:, C2] = p.top_damping
-    P[:, TOP] = TOP_MODES[p.top_mode]
     P[:, J2] = p.top_inertia if p.top_mode != "speed" else 1.0
-    P[:, T2] = p.surface_torque
-    P[:, W] = p.surface_speed
-    P[:, KP] = p.kp
-    P[:, KI] = p.ki
+    drive = p.drive or td.legacy(p.top_mode, p.surface_speed, p.surface_torque, p.kp, p.ki)
+    P[:, TD0:TD0 + td.NTD] = drive.block(n)
     P[:, F0:F0 + NF], tw, tT = pack_friction(p.friction, n)
     return P, tw, tT
 
@@ -298,7 +336,10 @@ MODEL = register(Model(
     name="drill_string", kernel=sys.modules[__name__], schema=SCHEMA, build=build, pack=pack,
     states=(Variable("bit_angle", "rad", "bit angle φ1"), Variable("twist", "rad", "twist φ2 − φ1"),
             Variable("bit_speed", "rad/s", "bit speed Ω1"), Variable("top_speed", "rad/s", "top speed Ω2"),
-            Variable("speed_error_integral", "rad", "∫(Ω_ref − Ω2) dt (PI mode)")),
+            Variable("speed_error_integral", "rad", "∫(Ω_ref − Ω2) dt (PI mode; controller state 1)"),
+            *(Variable(f"controller_state_{i + 2}", "1", f"top-drive controller state {i + 2} (SI)")
+              for i in range(td.NZ - 1)),
+            Variable("motor_torque", "N*m", "motor torque (rate-limited drive)")),
     outputs=(Variable("bit_torque", "N*m", "friction torque on the bit"),
              Variable("surface_torque", "N*m", "driving torque at the top")),
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs,
