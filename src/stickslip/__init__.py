@@ -7,10 +7,12 @@ Public API (everything else is internal)::
     bifurcation, stick_slip_map    sweeps over one or two config keys
     sensitivity                    one-at-a-time, Morris and Sobol analyses
     read_measurement, measured_metrics, identify   measured rig data
+    tune, reflection_coefficient, linear_stability  top-drive controllers
 """
 
 from . import accessor as _accessor  # noqa: F401  (registers ds.stickslip.plot / .save)
 from .config import Config, load_config
+from .control import linear_stability, reflection_coefficient, tune
 from .errors import ConfigError, DataError, StickSlipError
 from .experiment import identify, measured_metrics, read_measurement
 from .metrics import metrics
@@ -20,5 +22,6 @@ from .sweep.maps import stick_slip_map
 from .simulate import simulate
 
 __all__ = ["Config", "load_config", "simulate", "metrics", "bifurcation", "stick_slip_map", "sensitivity",
-           "read_measurement", "measured_metrics", "identify", "ConfigError", "DataError", "StickSlipError"]
+           "read_measurement", "measured_metrics", "identify", "tune", "reflection_coefficient",
+           "linear_stability", "ConfigError", "DataError", "StickSlipError"]
 __version__ = "0.1.0"

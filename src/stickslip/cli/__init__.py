@@ -20,7 +20,7 @@ from ..errors import StickSlipError
 
 __all__ = ["main"]
 
-SUBCOMMANDS = ("simulate", "sweeps", "experiment", "sensitivity")
+SUBCOMMANDS = ("simulate", "sweeps", "experiment", "sensitivity", "controller")
 
 
 class Parser(argparse.ArgumentParser):

@@ -345,3 +345,14 @@ MODEL = register(Model(
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs,
     choices={"top_drive.mode": tuple(TOP_MODES)}, defaults={"top_drive.mode": "speed"},
 ))
+
+
+def top_drive_view(cfg) -> dict:
+    """The top drive as :mod:`stickslip.control` analyses it (see there). The 2-DOF string has one
+    torsional mode with the top held, ``f1 = √(k/J1)/2π``; ζ is that of its drill pipe
+    (:func:`impedance`)."""
+    p = cfg.params
+    P, _, _ = pack(p, 1)
+    return {"block": P[0, TD0:TD0 + td.NTD], "inertia": float(p.top_inertia), "damping": float(p.top_damping),
+            "impedance": lambda: float(impedance(cfg)),
+            "modes": (float(np.sqrt(p.stiffness / p.bit_inertia)) / (2.0 * math.pi),)}
