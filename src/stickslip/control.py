@@ -43,8 +43,8 @@ def tune(config, method: str = "soft_torque") -> dict:
       ``ω_b = 4 ω1`` (a critically damped double pole of the drive's own loop; Åström &
       Hägglund 2006, ch. 6).
     * ``"soft_torque"`` — the tuned PI of SoftTorque/SoftSpeed (Kyllingstad & Nessjøen 2009,
-      SPE/IADC-119660): ``ki = I ω1²`` cancels the inertia at ω1 and ``kp = ζ`` matches the pipe,
-      so the reflection coefficient is minimal (zero) at the first mode.
+      SPE/IADC-119660): ``ki = I ω1²`` cancels the inertia at ω1 and ``kp = ζ − C_top`` matches
+      the pipe, so the reflection coefficient is minimal (zero) at the first mode.
     * ``"z_torque"`` — Z-Torque impedance matching (Dwars et al. 2015, SPE/IADC-173037): the
       drive emulates ``ζ`` (kp_eff = ζ) by torque feedback ``(ts − ts_lp)/ζ`` on the set point of
       the stiff PI above, the torque high-passed at ``1/τ_f = ω1/10``.
@@ -61,7 +61,7 @@ def tune(config, method: str = "soft_torque") -> dict:
         kp, ki = td.stiff_gains(inertia, w1)
         out = {"mode": "pi", "kp": kp, "ki": ki}
     elif method == "soft_torque":
-        kp, ki = td.soft_torque_gains(inertia, w1, view["impedance"]())
+        kp, ki = td.soft_torque_gains(inertia, w1, view["impedance"](), view["damping"])
         out = {"mode": "soft_torque", "kp": kp, "ki": ki}
     else:
         out = {"mode": "z_torque", **td.z_torque_settings(inertia, w1, view["impedance"]())}

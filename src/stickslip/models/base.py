@@ -51,6 +51,11 @@ Functions (``@njit``; ``P`` the point's parameter vector, ``tw, tT`` the batch's
     Write into ``idx`` the indices of the ``n`` states that carry dynamics in slip (not the bit
     angle, nor a state held constant): the unknowns of the equilibrium and of its Jacobian.
 
+Optional: ``NORM_STATES`` (int, default ``NS``), the count the error norm's mean square is divided
+by (a model that grows states with zero derivative keeps its runs unchanged), and
+``KERNEL_DEPENDENCIES`` (a tuple of modules whose compiled functions the kernel calls, e.g.
+:mod:`stickslip.models.top_drive`: part of the compiled engine's cache key).
+
 Everything else — the Dormand–Prince steps, locating the events, switching modes, recognising the
 steady state, the summary — is the engine's.
 """

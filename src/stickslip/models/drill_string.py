@@ -5,11 +5,15 @@
     J1 Ω1' = k (φ2 − φ1) + Cs (Ω2 − Ω1) − C1 Ω1 − T_bit
     J2 Ω2' = T_top − C2 Ω2 − k (φ2 − φ1) − Cs (Ω2 − Ω1)
 
-with ``T_top`` = STOR (torque mode), ``kp (Ω_ref − Ω2) + ki ∫(Ω_ref − Ω2)dt`` (PI mode), or Ω2
-imposed (speed mode; the surface torque is then the reaction ``C2 Ω2 + k(φ2 − φ1) + Cs(Ω2 − Ω1)``).
+with ``T_top`` the top drive's torque (:mod:`stickslip.models.top_drive`, which sees the top speed
+Ω2 and the string torque at the top ``k(φ2 − φ1) + Cs(Ω2 − Ω1)``): STOR (torque mode), a PI
+``kp (Ω_ref − Ω2) + ki ∫(Ω_ref − Ω2)dt`` ("pi", "soft_torque"), Z-Torque, a user's linear
+controller, each saturated and rate limited; or Ω2 imposed (speed mode; the surface torque is
+then the reaction ``C2 Ω2 + k(φ2 − φ1) + Cs(Ω2 − Ω1)``).
 
 State ``y``: bit angle φ1, twist φ2 − φ1 (integrated directly, so the error control sees it), bit
-speed Ω1, top speed Ω2, and in PI mode the integrated speed error ∫(Ω_ref − Ω2)dt.
+speed Ω1, top speed Ω2, then the top drive's states (in PI mode the first is the integrated speed
+error ∫(Ω_ref − Ω2)dt; unused ones stay 0).
 """
 
 from __future__ import annotations
@@ -230,7 +234,7 @@ def build(cfg) -> DrillString:
     J2_ = cfg.get("top_drive.inertia")
     if J2_ is None:
         J2_ = math.nan if mode == "speed" else cfg.require("top_drive.inertia", f"top_drive.mode = '{mode}'")
-    drive = td.build(cfg, _String(cfg, k, J1_, J2_))
+    drive = td.build(cfg, _String(cfg, k, J1_, J2_, cfg.get("damping.top", 0.0)))
     kw = dict(top_mode=mode, bit_damping=C1_, string_damping=Cs_, top_damping=cfg.get("damping.top", 0.0),
               drive=drive, surface_torque=drive.entries.get(td.T_T, 0.0),
               surface_speed=drive.entries.get(td.T_W, 0.0), kp=drive.gains.get("kp", 0.0),
@@ -242,8 +246,8 @@ def build(cfg) -> DrillString:
 class _String:
     """What the top-drive tunings need from the 2-DOF string (lazily: only asked for when used)."""
 
-    def __init__(self, cfg, k, J1_, J2_):
-        self.cfg, self.k, self.J1, self.inertia = cfg, k, J1_, J2_
+    def __init__(self, cfg, k, J1_, J2_, C2_):
+        self.cfg, self.k, self.J1, self.inertia, self.damping = cfg, k, J1_, J2_, C2_
 
     def w1(self):
         """The string's one torsional mode with the top held: ω1 = √(k/J1) (rad/s)."""

@@ -216,13 +216,15 @@ def stiff_gains(inertia, w1, factor=4.0):
     return 2.0 * inertia * wb, inertia * wb * wb
 
 
-def soft_torque_gains(inertia, w1, zeta):
+def soft_torque_gains(inertia, w1, zeta, damping=0.0):
     """SoftTorque/SoftSpeed tuning (Kyllingstad & Nessjøen 2009, SPE/IADC-119660): the PI's
     integral term cancels the drive inertia at the stick-slip (first-mode) frequency,
     ``ki = I ω1²`` (so Im C(iω1) = 0), and the proportional term matches the pipe impedance,
-    ``kp = ζ``. With C(s) = kp + ki/s + I s, |R|² = ((kp−ζ)² + X²)/((kp+ζ)² + X²), X = Iω − ki/ω,
-    which grows with X²: the minimum of R is at ω1 (and is 0 with kp = ζ)."""
-    return np.asarray(zeta, dtype=float) * 1.0, inertia * np.asarray(w1, dtype=float) ** 2
+    ``kp + C_top = ζ`` (the top's own viscous damping C_top counts: ``kp = max(ζ − C_top, 0)``).
+    With C(s) = kp + C_top + ki/s + I s, |R|² = ((c−ζ)² + X²)/((c+ζ)² + X²), c = kp + C_top,
+    X = Iω − ki/ω, which grows with X²: the minimum of R is at ω1, and it is 0 there."""
+    kp = np.maximum(np.asarray(zeta, dtype=float) - damping, 0.0)
+    return kp, inertia * np.asarray(w1, dtype=float) ** 2
 
 
 def z_torque_settings(inertia, w1, zeta):
@@ -369,8 +371,8 @@ def build(cfg, string):
 
     ``string`` gives what the tunings need, lazily: ``string.w1()`` the first-mode angular
     frequency (rad/s), ``string.zeta()`` the characteristic impedance of the top pipe section
-    (N·m·s/rad; raises a one-line ConfigError when the model cannot tell), ``string.inertia`` the
-    top-drive inertia (kg·m²).
+    (N·m·s/rad; raises a one-line ConfigError when the model cannot tell), ``string.inertia`` and
+    ``string.damping`` the top-drive inertia (kg·m²) and viscous damping (N·m·s/rad).
     """
     mode = cfg.get("top_drive.mode")
     td = {T_MODE: MODES[mode], T_TMAX: math.inf, T_RATE: math.inf, T_TAU: DEFAULT_TAU, T_KIND: STEADY_IMPOSED}
@@ -387,7 +389,7 @@ def build(cfg, string):
     elif mode == "soft_torque":
         kp, ki = (cfg.get("top_drive.kp"), cfg.get("top_drive.ki"))
         if kp is None or ki is None:
-            kp0, ki0 = soft_torque_gains(string.inertia, string.w1(), string.zeta())
+            kp0, ki0 = soft_torque_gains(string.inertia, string.w1(), string.zeta(), string.damping)
             kp, ki = (kp0 if kp is None else kp), (ki0 if ki is None else ki)
         gains = {"kp": kp, "ki": ki}
         _pi_entries(td, kp, ki, mode="soft_torque")

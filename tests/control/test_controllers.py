@@ -1,0 +1,225 @@
+"""Top-drive controllers (issue 10): R(f) against its closed form, the SoftTorque minimum, PI-mode
+stability against an independent eigenvalue calculation, saturation, kp × ki maps."""
+
+import math
+
+import numpy as np
+import pytest
+from scipy.optimize import brentq, minimize_scalar
+
+import stickslip as ss
+from conftest import EXAMPLES
+from stickslip.errors import ConfigError
+
+FULL = EXAMPLES / "full_scale.toml"
+WELL = EXAMPLES / "aarsnes_shor_2dof.toml"
+
+
+def pipe_impedance(cfg):
+    """ζ = J √(G ρ) of the drill pipe, by hand."""
+    od, id_ = cfg.get("drill_pipe.outer_diameter"), cfg.get("drill_pipe.inner_diameter")
+    G = cfg.get("drill_pipe.youngs_modulus") / (2 * (1 + cfg.get("drill_pipe.poisson_ratio")))
+    return math.pi / 32 * (od**4 - id_**4) * math.sqrt(G * cfg.get("drill_pipe.density"))
+
+
+@pytest.mark.parametrize("kp, ki, inertia", [(2000.0, 1000.0, 2122.0), (498.0, 6143.0, 2900.0), (0.0, 50.0, 10.0)])
+def test_reflection_coefficient_is_the_closed_form(kp, ki, inertia):
+    cfg = ss.load_config(FULL).replace({"top_drive.mode": "pi", "top_drive.kp": kp, "top_drive.ki": ki,
+                                         "top_drive.inertia": inertia, "damping.top": 0.0})
+    f = np.geomspace(1e-3, 50.0, 400)
+    R = ss.reflection_coefficient(cfg, f)
+    zeta = pipe_impedance(cfg)
+    s = 2j * np.pi * f
+    C = kp + ki / s + inertia * s
+    closed = np.abs((C - zeta) / (C + zeta))
+    assert R.attrs["impedance"] == pytest.approx(zeta, rel=1e-14)
+    assert np.max(np.abs(R.values - closed)) < 1e-12
+    assert R.dims == ("frequency",) and np.array_equal(R.frequency.values, f)
+
+
+def test_reflection_includes_top_damping_and_speed_mode_reflects_all():
+    cfg = ss.load_config(FULL).replace({"top_drive.mode": "pi"})
+    f = np.array([0.1, 0.5, 2.0])
+    s = 2j * np.pi * f
+    C = 2000.0 + 425.0 + 1000.0 / s + 2122.0 * s
+    zeta = pipe_impedance(cfg)
+    assert np.max(np.abs(ss.reflection_coefficient(cfg, f).values - np.abs((C - zeta) / (C + zeta)))) < 1e-12
+    assert np.all(ss.reflection_coefficient(ss.load_config(FULL), f).values == 1.0)
+
+
+@pytest.mark.parametrize("path", [FULL, WELL])
+def test_soft_torque_tuning_puts_the_minimum_of_R_at_the_first_mode(path):
+    cfg = ss.load_config(path)
+    p = cfg.params
+    f1 = math.sqrt(p.stiffness / p.bit_inertia) / (2 * math.pi)
+    tuned = ss.tune(cfg, "soft_torque")
+    assert tuned["top_drive.mode"] == "soft_torque"
+    assert tuned["top_drive.kp"] == pytest.approx(pipe_impedance(cfg) - p.top_damping, rel=1e-12)
+    assert tuned["top_drive.ki"] == pytest.approx(p.top_inertia * (2 * math.pi * f1) ** 2, rel=1e-12)
+    soft = cfg.replace(tuned)
+    res = minimize_scalar(lambda lf: float(ss.reflection_coefficient(soft, [math.exp(lf)])[0]),
+                          bracket=(math.log(f1 / 2), math.log(f1 * 2)), tol=1e-10)
+    assert math.exp(res.x) == pytest.approx(f1, rel=1e-4)  # the minimum is flat (quadratic): 1e-4 in f
+    assert float(ss.reflection_coefficient(soft, [f1])[0]) < 1e-9  # and it is zero there (kp = ζ)
+    grid = ss.reflection_coefficient(soft, np.geomspace(f1 / 10, f1 * 10, 2001))
+    assert abs(float(grid.frequency[np.argmin(grid.values)]) / f1 - 1) < 2e-3
+
+
+def test_z_torque_absorbs_over_a_broad_band_and_stiff_reflects():
+    cfg = ss.load_config(WELL)
+    f1 = ss.reflection_coefficient(cfg, [1.0]).attrs["first_modes"][0]
+    f = np.array([f1 / 2, f1, 2 * f1])
+    z = ss.reflection_coefficient(cfg.replace(ss.tune(cfg, "z_torque")), f).values
+    stiff = ss.reflection_coefficient(cfg.replace(ss.tune(cfg, "stiff")), f).values
+    assert np.all(z < 0.1) and np.all(stiff > 0.95)  # (at 4 f1 the finite speed loop shows: R = 0.23)
+
+
+# ------------------------------------------------------------------ linear stability, PI mode
+def pi_matrix(p, w):
+    """The 2-DOF string + PI drive linearised about steady rotation at w, written by hand:
+    states (x, Ω1, Ω2, ∫e). T'(w) the Pavone slope."""
+    f = p.friction
+    dT = -f.wob * f.radius * (f.static_coefficient - f.dynamic_coefficient) * f.decay * math.exp(-f.decay * w)
+    k, J1, J2, C1, Cs, C2 = p.stiffness, p.bit_inertia, p.top_inertia, p.bit_damping, p.string_damping, p.top_damping
+    return np.array([
+        [0.0, -1.0, 1.0, 0.0],
+        [k / J1, -(Cs + C1 + dT) / J1, Cs / J1, 0.0],
+        [-k / J2, Cs / J2, -(Cs + C2 + p.kp) / J2, p.ki / J2],
+        [0.0, 0.0, -1.0, 0.0],
+    ])
+
+
+def lead(eig):
+    return max(np.real(eig))
+
+
+@pytest.mark.parametrize("rpm", [30.0, 50.0, 80.0])
+def test_pi_mode_eigenvalues_match_the_hand_linearisation(rpm):
+    cfg = ss.load_config(FULL).replace({"top_drive.mode": "pi", "top_drive.speed": f"{rpm} rpm"})
+    out = ss.linear_stability(cfg)
+    w = rpm * math.pi / 30
+    assert out["bit_speed"] == pytest.approx(w, rel=1e-14)
+    ref = np.linalg.eigvals(pi_matrix(cfg.params, w))
+    got = out["eigenvalues"]
+    assert got.shape == (4,)
+    key = lambda z: (round(z.real, 6), round(z.imag, 6))  # noqa: E731
+    for a, b in zip(sorted(got, key=key), sorted(ref, key=key)):
+        assert abs(a - b) <= 1e-6 * max(abs(b), 1.0)
+    assert out["stable"] == (lead(ref) < 0)
+
+
+def test_pi_mode_critical_surface_speed_matches_the_hand_linearisation():
+    cfg = ss.load_config(FULL).replace({"top_drive.mode": "pi"})
+    p = cfg.params
+    w_ref = brentq(lambda w: lead(np.linalg.eigvals(pi_matrix(p, w))), 2.0, 10.0, xtol=1e-14, rtol=1e-15)
+    w_lib = brentq(lambda w: lead(ss.linear_stability(cfg.replace({"top_drive.speed": w}))["eigenvalues"]),
+                   2.0, 10.0, xtol=1e-12, rtol=1e-14)
+    assert abs(w_lib / w_ref - 1) < 1e-6
+    assert ss.linear_stability(cfg.replace({"top_drive.speed": w_ref * 1.001}))["stable"]
+    assert not ss.linear_stability(cfg.replace({"top_drive.speed": w_ref * 0.999}))["stable"]
+
+
+@pytest.mark.parametrize("changes, n", [
+    ({"top_drive.mode": "speed"}, 2), ({"top_drive.mode": "torque"}, 3), ({"top_drive.mode": "pi"}, 4),
+    ({"top_drive.mode": "soft_torque"}, 4), ({"top_drive.mode": "z_torque"}, 5),
+    ({"top_drive.mode": "linear", "top_drive.speed_numerator": [2000.0, 1000.0],
+      "top_drive.speed_denominator": [1.0, 0.0]}, 4),
+    ({"top_drive.mode": "pi", "top_drive.max_torque_rate": "50 kN*m/s"}, 5),
+])
+def test_linear_stability_covers_every_mode(changes, n):
+    out = ss.linear_stability(ss.load_config(FULL).replace(changes))
+    assert out["eigenvalues"].shape == (n,) and np.all(np.isfinite(out["eigenvalues"]))
+    assert isinstance(out["stable"], bool) and out["bit_speed"] > 0
+
+
+def test_linear_mode_realises_a_pi_exactly():
+    base = ss.load_config(FULL).replace({"top_drive.speed": "40 rpm"})
+    pi = ss.simulate(base.replace({"top_drive.mode": "pi"}))
+    lin = ss.simulate(base.replace({"top_drive.mode": "linear", "top_drive.speed_numerator": [2000.0, 1000.0],
+                                    "top_drive.speed_denominator": [1.0, 0.0]}))
+    np.testing.assert_allclose(lin.bit_speed.values, pi.bit_speed.values, rtol=0, atol=1e-9)
+
+
+# ------------------------------------------------------------------ saturation and rate limit
+@pytest.mark.parametrize("changes, fraction", [
+    ({"top_drive.mode": "pi"}, 0.75), ({"top_drive.mode": "soft_torque"}, 0.75), ({"top_drive.mode": "z_torque"}, 0.75),
+    ({"top_drive.mode": "pi", "top_drive.max_torque_rate": "20 kN*m/s"}, 0.75),
+    ({"top_drive.mode": "torque", "top_drive.torque": "30 kN*m"}, 0.45),  # a torque step overshoots ×2
+])
+def test_a_drive_limited_below_break_off_stays_stuck(changes, fraction):
+    """The limit bounds the motor torque; the string torque can exceed it by what the top's kinetic
+    energy adds, Ω √(k J2) (1.4 kN·m at 10 rpm): below break-off with that margin, stuck for good."""
+    cfg = ss.load_config(WELL).replace({**changes, "top_drive.speed": "10 rpm", "simulation.duration": 120.0})
+    p = cfg.params
+    Ts = p.friction.static_torque  # WOB R μs = 9.56 kN·m
+    assert fraction * Ts + (10 * math.pi / 30) * math.sqrt(p.stiffness * p.top_inertia) < Ts
+    ds = ss.simulate(cfg.replace({"top_drive.max_torque": fraction * Ts}))
+    m = ss.metrics(ds)
+    assert m["regime"] == "stuck"  # (proven stuck for good, or still stuck at the end: status says which)
+    assert ds.attrs["status"] in ("converged", "not converged")
+    assert np.all(np.isfinite(ds.bit_speed.values)) and np.all(ds.bit_speed.values == 0.0)
+    assert m["bit_speed_mean"] == 0.0 and m["bit_speed_max"] == 0.0
+    assert np.nanmax(np.abs(ds.surface_torque.values)) <= fraction * Ts * (1 + 1e-12)
+    free = ss.metrics(ss.simulate(cfg.replace({"top_drive.max_torque": 1.5 * Ts})))
+    assert free["regime"] != "stuck"
+
+
+def test_rate_limit_bounds_the_torque_slew():
+    cfg = ss.load_config(WELL).replace({"top_drive.max_torque_rate": "2 kN*m/s", "simulation.duration": 60.0,
+                                        "simulation.output_step": 0.01})
+    ds = ss.simulate(cfg)
+    rate = np.diff(ds.surface_torque.values) / np.diff(ds.time.values)
+    assert np.max(np.abs(rate)) <= 2000.0 * (1 + 1e-6)
+    assert np.all(np.isfinite(ds.bit_speed.values))
+
+
+# ------------------------------------------------------------------ maps over the gains
+def test_kp_ki_map_through_the_map_engine():
+    cfg = ss.load_config(WELL).replace({"simulation.duration": 200.0})
+    kp = ["500 N*m*s/rad", "5000 N*m*s/rad", "38000 N*m*s/rad"]
+    ki = ["5000 N*m/rad", "100000 N*m/rad"]
+    ds = ss.stick_slip_map(cfg, x=("top_drive.kp", kp), y=("top_drive.ki", ki), progress=False)
+    assert ds.regime.shape == (3, 2) or ds.regime.shape == (2, 3)
+    one = ss.metrics(ss.simulate(cfg.replace({"top_drive.kp": kp[2], "top_drive.ki": ki[1]})))
+    point = ds.sel({"top_drive.kp": 38000.0, "top_drive.ki": 100000.0})
+    assert str(point.regime.values) == one["regime"] == "stick-slip"
+    assert float(point.severity) == pytest.approx(one["severity"], rel=1e-4)
+
+
+# ------------------------------------------------------------------ user errors
+@pytest.mark.parametrize("changes, field", [
+    ({"top_drive.max_torque": "10 kN*m"}, "top_drive.max_torque"),  # speed mode
+    ({"top_drive.mode": "pi", "top_drive.max_torque": "-1 kN*m"}, "top_drive.max_torque"),
+    ({"top_drive.mode": "pi", "top_drive.max_torque_rate": "1 kN*m"}, "top_drive.max_torque_rate"),
+    ({"top_drive.mode": "linear", "top_drive.speed_numerator": [1.0, 2.0, 3.0],
+      "top_drive.speed_denominator": [1.0, 0.0]}, "top_drive.speed_numerator"),
+])
+def test_user_errors_name_the_field(changes, field):
+    with pytest.raises(ConfigError) as exc:
+        ss.load_config(FULL).replace(changes)
+    assert exc.value.field == field and "\n" not in str(exc.value)
+
+
+def test_lumped_string_needs_an_impedance_for_soft_torque():
+    lumped = {"model": "drill_string", "lumped": {"stiffness": 500.0, "bit_inertia": 400.0},
+              "top_drive": {"mode": "soft_torque", "speed": "60 rpm", "inertia": 2000.0},
+              "friction": {"law": "coulomb", "static_torque": 12e3, "dynamic_torque": 8e3}}
+    with pytest.raises(ConfigError, match=r"^drill_pipe\.outer_diameter: needed for the pipe's characteristic"):
+        ss.load_config(lumped)
+    lumped["top_drive"]["impedance"] = 450.0
+    cfg = ss.load_config(lumped)
+    assert cfg.params.kp == 450.0 and cfg.params.ki == pytest.approx(2000.0 * 500.0 / 400.0)
+    with pytest.raises(ConfigError, match="^method: must be one of"):
+        ss.tune(cfg, "fast")
+
+
+def test_cli_controller(tmp_path, capsys):
+    from stickslip.cli import main
+
+    png = tmp_path / "r.png"
+    assert main(["controller", str(WELL), "--plot", str(png)]) == 0
+    out = capsys.readouterr().out
+    assert "impedance ζ       498.256 N·m·s/rad" in out and "tuning soft_torque" in out and "stable" in out
+    assert png.stat().st_size > 10_000
+    assert main(["controller", str(FULL), "--set", "top_drive.max_torque=1"]) == 2
+    assert "top_drive.max_torque:" in capsys.readouterr().err
