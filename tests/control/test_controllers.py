@@ -141,12 +141,13 @@ def test_linear_mode_realises_a_pi_exactly():
 
 
 # ------------------------------------------------------------------ saturation and rate limit
-@pytest.mark.parametrize("changes, fraction", [
-    ({"top_drive.mode": "pi"}, 0.75), ({"top_drive.mode": "soft_torque"}, 0.75), ({"top_drive.mode": "z_torque"}, 0.75),
-    ({"top_drive.mode": "pi", "top_drive.max_torque_rate": "20 kN*m/s"}, 0.75),
-    ({"top_drive.mode": "torque", "top_drive.torque": "30 kN*m"}, 0.45),  # a torque step overshoots ×2
+@pytest.mark.parametrize("changes, fraction, proven", [
+    ({"top_drive.mode": "pi"}, 0.75, True), ({"top_drive.mode": "soft_torque"}, 0.75, True),
+    ({"top_drive.mode": "z_torque"}, 0.75, False),  # stuck, but not proven stuck for good within 120 s
+    ({"top_drive.mode": "pi", "top_drive.max_torque_rate": "20 kN*m/s"}, 0.75, True),
+    ({"top_drive.mode": "torque", "top_drive.torque": "30 kN*m"}, 0.45, True),  # a torque step overshoots ×2
 ])
-def test_a_drive_limited_below_break_off_stays_stuck(changes, fraction):
+def test_a_drive_limited_below_break_off_stays_stuck(changes, fraction, proven):
     """The limit bounds the motor torque; the string torque can exceed it by what the top's kinetic
     energy adds, Ω √(k J2) (1.4 kN·m at 10 rpm): below break-off with that margin, stuck for good."""
     cfg = ss.load_config(WELL).replace({**changes, "top_drive.speed": "10 rpm", "simulation.duration": 120.0})
@@ -156,7 +157,7 @@ def test_a_drive_limited_below_break_off_stays_stuck(changes, fraction):
     ds = ss.simulate(cfg.replace({"top_drive.max_torque": fraction * Ts}))
     m = ss.metrics(ds)
     assert m["regime"] == "stuck"  # (proven stuck for good, or still stuck at the end: status says which)
-    assert ds.attrs["status"] in ("converged", "not converged")
+    assert ds.attrs["status"] == ("converged" if proven else "not converged")
     assert np.all(np.isfinite(ds.bit_speed.values)) and np.all(ds.bit_speed.values == 0.0)
     assert m["bit_speed_mean"] == 0.0 and m["bit_speed_max"] == 0.0
     assert np.nanmax(np.abs(ds.surface_torque.values)) <= fraction * Ts * (1 + 1e-12)

@@ -947,7 +947,9 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 status = ST_CONVERGED
                 if stop:
                     break
-            stuck_next = np.inf if proof < 0 else t + stuck_wait
+            # (−1, no stable stuck equilibrium at these parameters, holds for good in a linear stuck
+            # system, but not once a saturated drive leaves its linear region: look again, less often)
+            stuck_next = t + stuck_wait
             stuck_wait *= 2.0
         # ---- near a stable equilibrium (stop mode): go there, then verify it is stationary
         if stop and mode != STUCK and t >= eq_next:
