@@ -160,9 +160,11 @@ def test_a_drive_limited_below_break_off_stays_stuck(changes, fraction, proven):
     assert ds.attrs["status"] == ("converged" if proven else "not converged")
     assert np.all(np.isfinite(ds.bit_speed.values)) and np.all(ds.bit_speed.values == 0.0)
     assert m["bit_speed_mean"] == 0.0 and m["bit_speed_max"] == 0.0
-    assert np.nanmax(np.abs(ds.surface_torque.values)) <= fraction * Ts * (1 + 1e-12)
-    free = ss.metrics(ss.simulate(cfg.replace({"top_drive.max_torque": 1.5 * Ts})))
-    assert free["regime"] != "stuck"
+    # (exact when clipped; the rate limit's lagged torque is an integrated state: to the run's rtol)
+    assert np.nanmax(np.abs(ds.surface_torque.values)) <= fraction * Ts * (1 + 1e-6)
+    if proven:  # and the limit is what holds it (Z-Torque also slows the top as the torque builds)
+        free = ss.metrics(ss.simulate(cfg.replace({"top_drive.max_torque": 1.5 * Ts})))
+        assert free["regime"] != "stuck"
 
 
 def test_rate_limit_bounds_the_torque_slew():

@@ -6,7 +6,7 @@ stick-slip region under each controller with its area.
 
 The three drives are the config's own top drive replaced by ``stickslip.tune(config, method)``
 for method = "stiff", "soft_torque", "z_torque". Writes DIR/controllers_timeseries.png,
-DIR/controllers_reflection.png, DIR/controllers_maps.png and prints a table (also DIR/controllers.md).
+DIR/controllers_reflection.png, DIR/controllers_maps.png and prints a table (also DIR/controllers_table.md).
 """
 
 from __future__ import annotations
@@ -107,7 +107,7 @@ def main(argv=None):
                      f"{100 * rows[m]['swing_late']:.3g} % | {areas[m]['area']:.4g} ({areas[m]['cells']}/{areas[m]['of']}) |")
     text = "\n".join(lines)
     print(text)
-    (out / "controllers.md").write_text(text + "\n")
+    (out / "controllers_table.md").write_text(text + "\n")
 
 
 if __name__ == "__main__":
