@@ -297,8 +297,8 @@ def _linear(cfg, td):
     numt = np.asarray(cfg.get("top_drive.torque_numerator", [0.0]), float)
     integ = den_e[-1] == 0.0
     td[T_KIND] = STEADY_IMPOSED if integ else STEADY_GAIN
-    td[T_GE] = 0.0 if integ else nume[-1] / den_e[-1]
-    td[T_GT] = numt[-1] / den_t[-1]
+    td[T_GE] = 0.0 if integ else (nume[-1] if nume.size else 0.0) / den_e[-1]
+    td[T_GT] = (numt[-1] if numt.size else 0.0) / den_t[-1]
     _put(td, A=_blockdiag(Ae, At), Bcol=[(range(ne), 0), (range(ne, ne + nt), 1)], C=np.concatenate([Ce, Ct]),
          D=(de, dt), L=np.zeros(ne + nt))
     return {"speed_numerator": tuple(nume), "speed_denominator": tuple(den_e), "torque_numerator": tuple(numt),
