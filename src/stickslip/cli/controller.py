@@ -44,7 +44,7 @@ def run(args) -> int:
         print(f"impedance ζ       {s['impedance']:.6g} N·m·s/rad")
         print("R at first modes  " + ", ".join(f"{r:.4g}" for r in s["reflection_at_modes"]))
         for method, t in s.get("tunings", {}).items():
-            print(f"tuning {method:<11}{t['top_drive.mode']}: {_gains(t)}")
+            print(f"tuning {method:<12}{t['top_drive.mode']}: {_gains(t)}")
     st = s["stability"]
     if np.isfinite(st["bit_speed"]):
         lead = st["eigenvalues"][0]
