@@ -103,7 +103,7 @@ def _error_norm(y, ynew, K, h, rtol, sc):
         e = h * (E1 * K[0, i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i] + E7 * K[6, i])
         d = rtol * max(abs(y[i]), abs(ynew[i]), sc[i])
         s += (e / d) ** 2
-    return math.sqrt(s / NS)
+    return math.sqrt(s / NORM_STATES)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -997,7 +997,9 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 status = ST_CONVERGED
                 if stop:
                     break
-            stuck_next = np.inf if proof < 0 else t + stuck_wait
+            # (−1, no stable stuck equilibrium at these parameters, holds for good in a linear stuck
+            # system, but not once a saturated drive leaves its linear region: look again, less often)
+            stuck_next = t + stuck_wait
             stuck_wait *= 2.0
         # ---- near a stable equilibrium (stop mode): go there, then verify it is stationary
         if stop and mode != STUCK and t >= eq_next:
