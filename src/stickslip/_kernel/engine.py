@@ -1204,7 +1204,7 @@ def flow(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, out, ev):
             t += hev
             y[:] = ynew
             m_old = mode
-            mode = _new_mode(P, tw, tT, mode, y, Ts)
+            mode = _new_mode(P, tw, tT, mode, y, Ts, dtmp)
             if nev < ev.shape[0]:
                 ev[nev, 0] = t
                 ev[nev, 1] = m_old
