@@ -45,6 +45,7 @@ from reference import last_cycle, reference_run  # noqa: E402
 import stickslip  # noqa: E402
 from stickslip.metrics import sampled_metrics  # noqa: E402
 from stickslip.sweep.runner import prepare, run_points, summarize  # noqa: E402
+from stickslip.sweep.threads import run_chunked  # noqa: E402
 
 NL = ROOT / "benchmarks" / "configs" / "navarro_lopez.toml"
 FULL = ROOT / "examples" / "full_scale.toml"
@@ -77,7 +78,7 @@ def split(cfg, pts, repeat=3):
         Pm, Gm, Y0, M0, tw, tT, errors = prepare(cfg, pts)
         t1 = time.perf_counter()
         R = np.empty((len(pts), eng.NR))
-        eng.run_batch(Pm, tw, tT, Y0, M0, Gm, R)
+        run_chunked(eng.run_batch, ((Pm,), (Y0, M0, Gm)), R, shared=(tw, tT))
         t2 = time.perf_counter()
         out = summarize(R, errors, eng.NS)
         t3 = time.perf_counter()

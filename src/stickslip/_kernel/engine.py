@@ -998,9 +998,10 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 if stop:
                     break
             # (−1, no stable stuck equilibrium at these parameters, holds for good in a linear stuck
-            # system, but not once a saturated drive leaves its linear region: look again, less often)
+            # system, but not once a saturated drive leaves its linear region: look again, far less
+            # often)
             stuck_next = t + stuck_wait
-            stuck_wait *= 2.0
+            stuck_wait *= 2.0 if proof == 0 else 8.0
         # ---- near a stable equilibrium (stop mode): go there, then verify it is stationary
         if stop and mode != STUCK and t >= eq_next:
             quasi = True
