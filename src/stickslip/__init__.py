@@ -4,6 +4,7 @@ Public API (everything else is internal)::
 
     load_config, Config            parameters from TOML files or dicts, with units
     simulate, metrics              one run and its steady-state metrics
+    natural_frequencies            linear torsional modes of a string
     bifurcation, stick_slip_map    sweeps over one or two config keys
     sensitivity                    one-at-a-time, Morris and Sobol analyses
     read_measurement, measured_metrics, identify   measured rig data
@@ -14,11 +15,12 @@ from .config import Config, load_config
 from .errors import ConfigError, DataError, StickSlipError
 from .experiment import identify, measured_metrics, read_measurement
 from .metrics import metrics
+from .modes import natural_frequencies
 from .sensitivity import sensitivity
 from .sweep.bifurcation import bifurcation
 from .sweep.maps import stick_slip_map
 from .simulate import simulate
 
 __all__ = ["Config", "load_config", "simulate", "metrics", "bifurcation", "stick_slip_map", "sensitivity",
-           "read_measurement", "measured_metrics", "identify", "ConfigError", "DataError", "StickSlipError"]
+           "read_measurement", "measured_metrics", "identify", "natural_frequencies", "ConfigError", "DataError", "StickSlipError"]
 __version__ = "0.1.0"

@@ -10,6 +10,7 @@ from __future__ import annotations
 import copy
 import functools
 import math
+import re
 import tomllib
 from collections.abc import Sequence
 
@@ -109,10 +110,16 @@ def _parse(key: str, dim: str, value, model=None):
         if value not in opts:
             raise ConfigError(key, f"must be one of {', '.join(map(repr, opts))}, got {value!r}{suggest(str(value), opts)}")
         return value
+    if dim == "text":
+        if not isinstance(value, str):
+            raise ConfigError(key, f"expected a string, got {value!r}")
+        return value
     if dim.startswith("list:"):
         if not isinstance(value, (list, tuple)):
             raise ConfigError(key, f"expected a list, got {value!r}")
         return tuple(to_si(v, dim[5:], f"{key}[{i}]") for i, v in enumerate(value))
+    if dim.startswith("rows:"):
+        return _parse_rows(key, dim[5:].split(","), value)
     out = to_si(value, dim, key)
     if key in POSITIVE and not out > 0:
         raise ConfigError(key, f"must be positive, got {value!r}")
@@ -123,13 +130,44 @@ def _parse(key: str, dim: str, value, model=None):
 POSITIVE = {"friction.stick_tolerance"}
 
 
-def _flatten(data) -> dict:
-    """{section: {key: v}} → {"section.key": v}; dotted keys at the top level are accepted too."""
+def _parse_rows(key, dims, value):
+    """A table of rows ``[[a, b], ...]`` (``rows:DIM,DIM`` keys, e.g. a survey), each column in SI."""
+    if not isinstance(value, (list, tuple)) or not value:
+        raise ConfigError(key, f"expected a non-empty list of [{', '.join(dims)}] rows, got {value!r}")
+    rows = []
+    for i, row in enumerate(value):
+        if not isinstance(row, (list, tuple)) or len(row) != len(dims):
+            raise ConfigError(f"{key}[{i}]", f"expected a row of {len(dims)} values ({', '.join(dims)}), got {row!r}")
+        rows.append(tuple(to_si(v, d, f"{key}[{i}][{j}]") for j, (v, d) in enumerate(zip(row, dims))))
+    return tuple(rows)
+
+
+_LISTED = re.compile(r"^([A-Za-z_][A-Za-z0-9_]*)\[(\d+)\]$")
+
+
+def _lists(model) -> tuple:
+    return _model(model).lists if model in MODELS else ()
+
+
+def _flatten(data, model=None) -> dict:
+    """{section: {key: v}} → {"section.key": v}; dotted keys at the top level are accepted too.
+
+    A section the model declares a list (``[[section]]``, :attr:`Model.lists`) becomes
+    ``"section[i].key"`` for its i-th table (from 0)."""
     flat = {}
+    lists = _lists(model) if model else ()
     for sec, body in data.items():
         if sec == "model":
             continue
-        if isinstance(body, dict):
+        if sec in lists:
+            if not isinstance(body, list):
+                raise ConfigError(sec, f"expected an array of tables [[{sec}]] (one per {sec}), got {body!r}")
+            for i, table in enumerate(body):
+                if not isinstance(table, dict):
+                    raise ConfigError(f"{sec}[{i}]", f"expected a [[{sec}]] table of keys, got {table!r}")
+                for key, v in table.items():
+                    flat[f"{sec}[{i}].{key}"] = v
+        elif isinstance(body, dict):
             for key, v in body.items():
                 flat[f"{sec}.{key}"] = v
         elif "." in sec:
@@ -139,9 +177,21 @@ def _flatten(data) -> dict:
     return flat
 
 
+def _section(model: str, sec: str) -> str:
+    """The schema section of a key's section part: ``name[i]`` for a list section, else as is."""
+    m = _LISTED.match(sec)
+    lists = _lists(model)
+    if m and m.group(1) in lists:
+        return m.group(1)
+    if sec in lists:
+        raise ConfigError(sec, f"[[{sec}]] is an array of tables: name its entries {sec}[0], {sec}[1], ...")
+    return sec
+
+
 def _check_key(model: str, key: str):
     schema = SCHEMA[model]
     sec, _, name = key.partition(".")
+    sec = _section(model, sec)
     if sec not in schema:
         other = [m for m in tuple(MODELS) if m != model and sec in SCHEMA[m]]
         if other:
@@ -177,7 +227,7 @@ class Config:
             raise ConfigError("model", f"missing required value (one of {', '.join(names)})")
         if model not in names:
             raise ConfigError("model", f"must be one of {', '.join(names)}, got {model!r}{suggest(str(model), names)}")
-        values = _flatten(data)
+        values = _flatten(data, model)
         si = {k: _parse(k, _check_key(model, k), v, model) for k, v in values.items()}
         cfg = cls(model, values, si)
         cfg.params  # validate now: errors surface at load time
@@ -229,9 +279,17 @@ class Config:
     def to_dict(self) -> dict:
         """Nested ``{section: {key: value}}`` as given, with ``model``."""
         out = {"model": self.model}
+        listed = {}
         for key, v in self.values.items():
             sec, _, name = key.partition(".")
-            out.setdefault(sec, {})[name] = list(v) if isinstance(v, tuple) else v
+            v = list(v) if isinstance(v, tuple) else v
+            m = _LISTED.match(sec)
+            if m and m.group(1) in _lists(self.model):
+                listed.setdefault(m.group(1), {}).setdefault(int(m.group(2)), {})[name] = v
+            else:
+                out.setdefault(sec, {})[name] = v
+        for sec, tables in listed.items():
+            out[sec] = [tables[i] for i in sorted(tables)]
         return copy.deepcopy(out)
 
     def to_toml(self) -> str:

@@ -68,7 +68,7 @@ def simulate(config):
     n = int(math.floor(duration / dt * (1 + 1e-12))) + 1
     t = np.arange(n) * dt
     P, tw, tT = pack(p)
-    eng = model.engine
+    eng = model.engine_for(p)
     if G[L.G_INIT] == L.INIT_EQUILIBRIUM and not eng.steady_rotation(P, tw, tT, np.zeros(eng.NS)):
         raise ConfigError("simulation.initial", "'equilibrium' asked for, but no steady rotation exists at this operating point")
     Y = np.full((n, eng.NS), np.nan)
@@ -81,9 +81,18 @@ def simulate(config):
     data["stuck"] = (md == STUCK).astype(np.int8)
     info = {v.name: v for v in model.dataset_variables}
     info["stuck"] = type(next(iter(info.values())))("stuck", "1", "bit stuck (1) or slipping (0)")
+    coords = {"time": ("time", t, {"units": "s", "long_name": "time"})}
+    extra = model.coords(p)  # extra dimensions (e.g. depth along a string), matched by length
+    by_len = {len(vals): dim for dim, (vals, _, _) in extra.items()}
+    for dim, (vals, units, long_name) in extra.items():
+        coords[dim] = (dim, np.asarray(vals, dtype=float), {"units": units, "long_name": long_name})
+
+    def dims(v):
+        return ("time",) if np.ndim(v) == 1 else ("time", by_len[np.shape(v)[1]])
+
     ds = xr.Dataset(
-        {k: ("time", v, {"units": info[k].units, "long_name": info[k].long_name}) for k, v in data.items()},
-        coords={"time": ("time", t, {"units": "s", "long_name": "time"})},
+        {k: (dims(v), v, {"units": info[k].units, "long_name": info[k].long_name}) for k, v in data.items()},
+        coords=coords,
     )
     attrs = {"model": cfg.model, "config": cfg.to_toml(), "rtol": float(G[L.G_RTOL])}
     attrs.update(model.attrs(p))

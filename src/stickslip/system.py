@@ -31,7 +31,7 @@ def model_of(params):
 
 def engine_of(params):
     """The compiled engine of a record's (or config's) model."""
-    return model_of(params).engine
+    return model_of(params).engine_for(params)
 
 
 def pack(params, n=None):

@@ -49,7 +49,8 @@ def _digest(kernel) -> str:
     h = hashlib.sha256()
     for name in ("engine.py", "codes.py", "layout.py", "friction.py", "build.py"):
         h.update((HERE / name).read_bytes())
-    h.update(inspect.getsource(kernel).encode())
+    source = getattr(kernel, "__kernel_source__", None)  # a generated kernel module (models.base)
+    h.update((source if source is not None else inspect.getsource(kernel)).encode())
     import numba
 
     h.update(numba.__version__.encode())

@@ -1,7 +1,8 @@
 """Models: each is one module that declares itself (:class:`~.base.Model`) and holds its compiled
 kernel; the engine (:mod:`stickslip._kernel.engine`) is written once against that contract.
 
-Built in: ``drill_string`` (the paper's 2-DOF string) and ``test_rig`` (its DC-motor rig). A new
+Built in: ``drill_string`` (the paper's 2-DOF string), ``test_rig`` (its DC-motor rig) and
+``multi_section`` (an N-element string of any number of sections). A new
 model registers itself with :func:`register` and then runs through ``simulate``, ``bifurcation``,
 ``stick_slip_map`` and ``sensitivity`` unchanged.
 """
@@ -12,7 +13,8 @@ import importlib
 
 __all__ = ["register", "get", "names"]
 
-_BUILTIN = {"drill_string": "stickslip.models.drill_string", "test_rig": "stickslip.models.test_rig"}
+_BUILTIN = {"drill_string": "stickslip.models.drill_string", "test_rig": "stickslip.models.test_rig",
+            "multi_section": "stickslip.models.multi_section"}
 _REGISTRY: dict = {}
 
 

@@ -51,6 +51,17 @@ Functions (``@njit``; ``P`` the point's parameter vector, ``tw, tT`` the batch's
     Write into ``idx`` the indices of the ``n`` states that carry dynamics in slip (not the bit
     angle, nor a state held constant): the unknowns of the equilibrium and of its Jacobian.
 
+Models whose state count depends on the config
+-----------------------------------------------
+``NS`` is a compile-time constant of the engine. A model whose state count follows from its
+parameters (e.g. the number of elements of a discretised string) declares ``kernel`` as a
+callable ``kernel(record) -> module`` instead of a module: it returns a small kernel module for the
+record's size that defines the constants (``NS``, ``NOUT``, ``BIT_ANGLE``, ``BIT_SPEED``) and binds
+the model's compiled functions, which read the size from ``P`` at run time. Such a module has no
+source file: it carries its identity in ``__kernel_source__`` (the text the engine's cache key is
+hashed from; it must change whenever the functions or the constants change). One engine is compiled
+(and cached by numba) per distinct size. :meth:`Model.engine_for` picks it for a record.
+
 Everything else — the Dormand–Prince steps, locating the events, switching modes, recognising the
 steady state, the summary — is the engine's.
 """
@@ -79,8 +90,9 @@ class Model:
 
     name : str
         ``model = "NAME"`` in a config.
-    kernel : module
-        The module holding the compiled kernel (contract above); usually the model's own module.
+    kernel : module or callable
+        The module holding the compiled kernel (contract above); usually the model's own module. Or
+        ``kernel(record) -> module`` when the state count depends on the parameters (see above).
     schema : dict
         ``{section: {key: dimension}}`` of the config keys the model reads (dimensions as in
         :mod:`stickslip.units`; ``"choice"`` with ``choices``, ``"list:DIM"`` for lists).
@@ -102,6 +114,13 @@ class Model:
         ``attrs(record) -> dict``: the derived parameters written as run attributes.
     choices, defaults : dict
         Allowed values of ``choice`` keys, and documented defaults (SI) of optional keys.
+    lists : tuple of str
+        Sections given as arrays of tables (``[[section]]`` in TOML, any number, in order). Their keys
+        read ``"section[i].key"`` (i from 0), and errors name them so.
+    coords : callable
+        ``coords(record) -> {dim: (values, units, long_name)}``: coordinates of the extra dimensions
+        of dataset variables (e.g. ``depth`` along a string). A variable returned by ``variables``
+        with shape (n, m) has dimensions ``("time", dim)`` for the one ``dim`` of length m.
     """
 
     name: str
@@ -116,10 +135,20 @@ class Model:
     attrs: Callable = lambda record: {}
     choices: dict = field(default_factory=dict)
     defaults: dict = field(default_factory=dict)
+    lists: tuple = ()
+    coords: Callable = lambda record: {}
 
     @property
     def engine(self):
-        """The compiled engine bound to this model's kernel."""
+        """The compiled engine bound to this model's kernel (a model of fixed state count)."""
         from .._kernel.build import engine
 
+        if not isinstance(self.kernel, ModuleType):
+            raise TypeError(f"model {self.name!r}: the state count depends on the parameters; use engine_for(record)")
         return engine(self.kernel)
+
+    def engine_for(self, record):
+        """The compiled engine for a parameter record (its size, for a parameter-dependent kernel)."""
+        from .._kernel.build import engine
+
+        return engine(self.kernel if isinstance(self.kernel, ModuleType) else self.kernel(record))

@@ -79,7 +79,7 @@ def prepare(config, points, *, initial="rest"):
     Returns ``(Pm, Gm, Y0, M0, tw, tT, errors)``.
     """
     base = load_config(config)
-    eng = base.spec.engine
+    eng = base.spec.engine_for(base.params)
     n = len(points)
     P0, tw, tT = base.spec.pack(base.params, 1)
     Pm = np.repeat(P0, n, axis=0)
@@ -146,7 +146,7 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         ``final_mode`` (n,), the state and mode each run ended in (to continue from).
     """
     base = load_config(config)
-    eng = base.spec.engine
+    eng = base.spec.engine_for(base.params)
     Pm, Gm, Y0, M0, tw, tT, errors = prepare(base, points, initial=initial)
     n = len(points)
     if start is not None:

@@ -1,0 +1,299 @@
+"""Config → parameter record of the multi-section string (:mod:`.multi_section`): the sections, their
+discretisation into elements, damping, top drive, bit and wall contact. Numpy only (no kernel), so
+that swept keys evaluate as arrays over points.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..config import COMMON
+from ..errors import ConfigError
+from ..params import TOP_MODES, Tube, _positive, check, first_bad, shear_modulus
+
+__all__ = ["SCHEMA", "MultiSection", "build", "discretize", "GRAVITY"]
+
+GRAVITY = 9.80665  # m/s²
+DEFAULT_ELEMENT_LENGTH = 25.0  # m
+MAX_ELEMENTS = 2000
+#: default wall-contact regularisation speed (rad/s), see docs/multi_section.md
+DEFAULT_REGULARIZATION = 0.01
+
+SECTION = {"name": "text", "length": "length", "outer_diameter": "length", "inner_diameter": "length",
+           "shear_modulus": "pressure", "youngs_modulus": "pressure", "poisson_ratio": "dimensionless",
+           "density": "density", "mud_damping_factor": "damping_per_length"}
+SCHEMA = {
+    "section": SECTION,
+    "discretization": {"element_length": "length", "elements": "dimensionless"},
+    "damping": {"mud_damping_factor": "damping_per_length", "structural_damping_ratio": "dimensionless",
+                "top": "rotational_damping", "bit": "rotational_damping"},
+    "top_drive": {"inertia": "inertia", "mode": "choice", "torque": "torque", "speed": "angular_speed",
+                  "kp": "gain_torque_per_speed", "ki": "gain_torque_per_angle"},
+    "contact": {"static_friction_coefficient": "dimensionless", "dynamic_friction_coefficient": "dimensionless",
+                "mud_density": "density", "survey": "rows:length,angle", "regularization_speed": "angular_speed"},
+    **COMMON,
+    "bit": {**COMMON["bit"], "inertia": "inertia"},
+}
+
+
+@dataclass(frozen=True, eq=False)
+class MultiSection:
+    """An N-element string, SI. Per-element arrays (length N) and per-node arrays (N + 1, node 0 at
+    the top) carry a leading axis over points when built from swept keys."""
+
+    elements: int
+    depth: np.ndarray  # node measured depths (m)
+    element_section: np.ndarray  # section index of each element
+    names: tuple
+    stiffness: np.ndarray  # k_e (N·m/rad)
+    structural_damping: np.ndarray  # c_e (N·m·s/rad)
+    node_inertia: np.ndarray  # J_i (kg·m²), with the top-drive and bit inertias
+    mud_damping: np.ndarray  # d_i (N·m·s/rad)
+    wall_static: np.ndarray  # static wall torque limit per node (N·m)
+    wall_dynamic: np.ndarray  # dynamic wall torque per node (N·m)
+    wave_speed: np.ndarray  # c = √(G/ρ) per element (m/s)
+    impedance: np.ndarray  # Z = I√(Gρ) per element (N·m·s/rad)
+    friction: object
+    top_mode: str
+    top_inertia: float
+    bit_inertia: float
+    bit_damping: float
+    top_damping: float
+    surface_torque: float
+    surface_speed: float
+    kp: float
+    ki: float
+    regularization_speed: float
+    first_mode: float  # ω1 (rad/s), top fixed, bit free, undamped
+    structural_damping_ratio: float
+
+    model = "multi_section"
+
+    @property
+    def series_stiffness(self):
+        return 1.0 / np.sum(1.0 / np.asarray(self.stiffness), axis=-1)
+
+    @property
+    def wave_time(self):
+        """One-way travel time of a torsional wave down the string, Σ l_e/c_e (s)."""
+        return np.sum(np.diff(self.depth) / np.asarray(self.wave_speed), axis=-1)
+
+    @property
+    def time_scale(self):
+        """√(J_below / k_series): the lumped string's slowest time scale (s), the engine's τ."""
+        return np.sqrt(np.sum(self.node_inertia[..., 1:], axis=-1) / self.series_stiffness)
+
+
+# ------------------------------------------------------------------ sections
+def _count(cfg) -> int:
+    idx = sorted({int(k[len("section["):k.index("]")]) for k in cfg.values if k.startswith("section[")})
+    if not idx:
+        raise ConfigError("section", "missing: give the string as [[section]] tables, from the top down")
+    if idx != list(range(len(idx))):
+        raise ConfigError(f"section[{next(i for i in range(len(idx) + 1) if i not in idx)}]", "missing: sections are numbered from 0 without gaps")
+    return len(idx)
+
+
+def _scalar(field, v, what):
+    a = np.asarray(v, dtype=float)
+    if a.ndim and not np.all(a == a.flat[0]):
+        raise ConfigError(field, f"cannot be swept: it changes the {what}")
+    return float(a.flat[0]) if a.ndim else float(a)
+
+
+def _section(cfg, i):
+    sec = f"section[{i}]"
+    name = cfg.get(f"{sec}.name", f"section {i}")
+    length = cfg.require(f"{sec}.length")
+    od, id_ = cfg.require(f"{sec}.outer_diameter"), cfg.require(f"{sec}.inner_diameter")
+    tube = Tube(length, od, id_, cfg.require(f"{sec}.density", "the element inertias"), section=sec)
+    if cfg.has(f"{sec}.shear_modulus"):
+        for k in ("youngs_modulus", "poisson_ratio"):
+            if cfg.has(f"{sec}.{k}"):
+                raise ConfigError(f"{sec}.{k}", "given together with shear_modulus: give one of them")
+        G = cfg.get(f"{sec}.shear_modulus")
+    else:
+        if not cfg.has(f"{sec}.youngs_modulus"):
+            raise ConfigError(f"{sec}.shear_modulus", "missing required value (or give youngs_modulus and poisson_ratio)")
+        E = cfg.get(f"{sec}.youngs_modulus")
+        nu = np.asarray(cfg.require(f"{sec}.poisson_ratio", "with youngs_modulus"), dtype=float)
+        ok = (nu > -1.0) & (nu < 0.5)
+        check(f"{sec}.poisson_ratio", ok, lambda: f"must lie in (-1, 0.5), got {first_bad(nu, ok):g}")
+        _positive(f"{sec}.youngs_modulus", E)
+        G = shear_modulus(E, nu)
+    _positive(f"{sec}.shear_modulus", G)
+    mud = cfg.get(f"{sec}.mud_damping_factor", cfg.get("damping.mud_damping_factor", 0.0))
+    _positive(f"{sec}.mud_damping_factor", mud, allow_zero=True)
+    return str(name), tube, G, mud
+
+
+def discretize(cfg, lengths) -> list:
+    """Element counts per section: sections cut into equal elements no longer than
+    ``discretization.element_length`` (default 25 m), or ``discretization.elements`` in all,
+    shared out so that the longest element is as short as possible."""
+    total = sum(lengths)
+    if cfg.has("discretization.elements"):
+        if cfg.has("discretization.element_length"):
+            raise ConfigError("discretization.elements", "given together with element_length: give one of them")
+        n = cfg.get("discretization.elements")
+        if np.ndim(n) or not float(n).is_integer() or n < 1:
+            raise ConfigError("discretization.elements", f"must be a whole number of at least 1, got {n!r}")
+        n = int(n)
+        if n < len(lengths):
+            raise ConfigError("discretization.elements", f"must be at least the number of sections ({len(lengths)}), got {n}")
+        if n > MAX_ELEMENTS:
+            raise ConfigError("discretization.elements", f"at most {MAX_ELEMENTS}, got {n}")
+        counts = [1] * len(lengths)
+        for _ in range(n - len(lengths)):
+            j = max(range(len(lengths)), key=lambda s: lengths[s] / counts[s])
+            counts[j] += 1
+        return counts
+    h = cfg.get("discretization.element_length", DEFAULT_ELEMENT_LENGTH)
+    h = _scalar("discretization.element_length", h, "number of elements")
+    _positive("discretization.element_length", h)
+    if h > total * (1 + 1e-12):
+        raise ConfigError("discretization.element_length", f"an element ({h:g} m) longer than the string ({total:g} m)")
+    counts = [max(1, math.ceil(L / h - 1e-9)) for L in lengths]
+    if sum(counts) > MAX_ELEMENTS:
+        raise ConfigError("discretization.element_length", f"gives {sum(counts)} elements, at most {MAX_ELEMENTS}")
+    return counts
+
+
+def _per_element(values, counts):
+    """Per-section values (scalars or arrays over points) → (…, N) per element."""
+    cols = [np.broadcast_to(np.asarray(v, dtype=float)[..., None], np.shape(v) + (c,)) for v, c in zip(values, counts)]
+    shape = np.broadcast_shapes(*[c.shape[:-1] for c in cols])
+    return np.concatenate([np.broadcast_to(c, shape + c.shape[-1:]) for c in cols], axis=-1)
+
+
+def _to_nodes(per_element):
+    """Half of each element's share on each of its two nodes: (…, N) → (…, N + 1)."""
+    half = 0.5 * per_element
+    pad = np.zeros(per_element.shape[:-1] + (1,))
+    return np.concatenate([half, pad], axis=-1) + np.concatenate([pad, half], axis=-1)
+
+
+# ------------------------------------------------------------------ the record
+def build(cfg) -> MultiSection:
+    """The parameter record of a multi-section config (scalars, or arrays over points)."""
+    secs = [_section(cfg, i) for i in range(_count(cfg))]
+    lengths = [_scalar(f"section[{i}].length", t.length, "number of elements") for i, (_, t, _, _) in enumerate(secs)]
+    counts = discretize(cfg, lengths)
+    le = np.concatenate([np.full(c, L / c) for L, c in zip(lengths, counts)])
+    depth = np.concatenate([[0.0], np.cumsum(le)])
+    Ip = _per_element([t.polar_moment for _, t, _, _ in secs], counts)
+    G = _per_element([g for _, _, g, _ in secs], counts)
+    rho = _per_element([t.density for _, t, _, _ in secs], counts)
+    k = G * Ip / le
+    m = rho * Ip * le
+    mud = _to_nodes(_per_element([d for *_, d in secs], counts) * le)
+    td = _top_drive(cfg)
+    Jbit = cfg.get("bit.inertia", 0.0)
+    _positive("bit.inertia", Jbit, allow_zero=True)
+    J = _to_nodes(m)
+    J = J + np.concatenate([np.zeros(J.shape[:-1] + (J.shape[-1] - 1,)), np.ones(J.shape[:-1] + (1,))], -1) * np.asarray(Jbit)[..., None]
+    J_top = td["top_inertia"] if td["top_mode"] != "speed" or np.all(np.isfinite(td["top_inertia"])) else 0.0
+    J[..., 0] = J[..., 0] + np.nan_to_num(J_top)
+    w1 = _first_mode(k, J)
+    xi = cfg.get("damping.structural_damping_ratio", 0.0)
+    _positive("damping.structural_damping_ratio", xi, allow_zero=True)
+    c = (2.0 * np.asarray(xi) / w1)[..., None] * k if np.any(np.asarray(xi) > 0) else np.zeros_like(k)
+    for key in ("damping.top", "damping.bit"):
+        _positive(key, cfg.get(key, 0.0), allow_zero=True)
+    ws, wd, eps = _wall(cfg, secs, counts, le, depth)
+    return MultiSection(
+        elements=int(sum(counts)), depth=depth, element_section=np.repeat(np.arange(len(secs)), counts),
+        names=tuple(s[0] for s in secs), stiffness=k, structural_damping=c, node_inertia=J, mud_damping=mud,
+        wall_static=ws, wall_dynamic=wd, wave_speed=np.sqrt(G / rho), impedance=Ip * np.sqrt(G * rho),
+        friction=cfg.friction, bit_inertia=Jbit, bit_damping=cfg.get("damping.bit", 0.0),
+        top_damping=cfg.get("damping.top", 0.0), regularization_speed=eps, first_mode=w1,
+        structural_damping_ratio=xi, **td)
+
+
+def _first_mode(k, J):
+    """ω1 (rad/s) of the undamped string with the top fixed and the bit free (per point)."""
+    from ..modes import chain_frequencies
+
+    k2, J2 = np.atleast_2d(k), np.atleast_2d(J)
+    J2 = np.broadcast_to(J2, np.broadcast_shapes(k2.shape[:-1], J2.shape[:-1]) + J2.shape[-1:])
+    k2 = np.broadcast_to(k2, J2.shape[:-1] + k2.shape[-1:])
+    w = np.array([chain_frequencies(kk, jj, top="fixed", bit="free", n=1)[0] * 2 * math.pi for kk, jj in zip(k2, J2)])
+    return w.reshape(np.shape(k)[:-1]) if np.ndim(k) > 1 else float(w[0])
+
+
+def _top_drive(cfg) -> dict:
+    mode = cfg.get("top_drive.mode")
+    if mode not in TOP_MODES:
+        raise ConfigError("top_drive.mode", f"must be one of {', '.join(TOP_MODES)}, got {mode!r}")
+    out = dict(top_mode=mode, surface_torque=0.0, surface_speed=0.0, kp=0.0, ki=0.0)
+    if mode == "torque":
+        out["surface_torque"] = cfg.require("top_drive.torque", "top_drive.mode = 'torque'")
+    else:
+        out["surface_speed"] = cfg.require("top_drive.speed", f"top_drive.mode = '{mode}'")
+    if mode == "pi":
+        kp = np.asarray(cfg.require("top_drive.kp", "top_drive.mode = 'pi'"), dtype=float)
+        ki = np.asarray(cfg.require("top_drive.ki", "top_drive.mode = 'pi'"), dtype=float)
+        ok = np.isfinite(kp) & (kp >= 0)
+        check("top_drive.kp", ok, lambda: f"PI mode needs kp >= 0, got {first_bad(kp, ok):g}")
+        ok = np.isfinite(ki) & (ki > 0)
+        check("top_drive.ki", ok, lambda: f"PI mode needs ki > 0, got {first_bad(ki, ok):g}")
+        out["kp"], out["ki"] = cfg.get("top_drive.kp"), cfg.get("top_drive.ki")
+    J = cfg.get("top_drive.inertia")
+    if J is None:
+        J = math.nan if mode == "speed" else cfg.require("top_drive.inertia", f"top_drive.mode = '{mode}'")
+    else:
+        _positive("top_drive.inertia", J)
+    out["top_inertia"] = J
+    return out
+
+
+# ------------------------------------------------------------------ wall contact
+def survey(cfg):
+    """``(md, inclination)`` arrays of the survey, checked: depths increasing, inclinations in 0–180°."""
+    rows = cfg.require("contact.survey", "wall contact needs the well path")
+    md = np.array([r[0] for r in rows], dtype=float)
+    inc = np.array([r[1] for r in rows], dtype=float)
+    for i in range(len(rows)):
+        if not (np.isfinite(md[i]) and md[i] >= 0):
+            raise ConfigError(f"contact.survey[{i}]", f"measured depth must be finite and non-negative, got {md[i]:g} m")
+        if i and not md[i] > md[i - 1]:
+            raise ConfigError(f"contact.survey[{i}]", f"measured depths must increase, got {md[i]:g} m after {md[i - 1]:g} m")
+        if not (0.0 <= inc[i] <= math.pi):
+            raise ConfigError(f"contact.survey[{i}]", f"inclination {math.degrees(inc[i]):g}° outside 0–180°")
+    return md, inc
+
+
+def _wall(cfg, secs, counts, le, depth):
+    """Static and dynamic wall torque limits per node (N·m), and the regularisation speed (rad/s).
+
+    Per length, ``μ · w · sin(inc) · r_o`` with ``w = ρ g A (1 − ρ_mud/ρ)`` the buoyed weight (the
+    normal force of a soft string lying on the low side; no tension–curvature term). Each node carries
+    the two half-elements beside it, the inclination taken at each half's middle.
+    """
+    eps = cfg.get("contact.regularization_speed", DEFAULT_REGULARIZATION)
+    _positive("contact.regularization_speed", eps)
+    zero = np.zeros(len(le) + 1)
+    if not any(k.startswith("contact.") and k != "contact.regularization_speed" for k in cfg.values):
+        return zero, zero, eps
+    mus = cfg.require("contact.static_friction_coefficient")
+    mud = cfg.get("contact.dynamic_friction_coefficient", mus)
+    _positive("contact.static_friction_coefficient", mus, allow_zero=True)
+    _positive("contact.dynamic_friction_coefficient", mud, allow_zero=True)
+    ok = np.asarray(mus) >= np.asarray(mud)
+    check("contact.static_friction_coefficient", ok, "must not be below dynamic_friction_coefficient")
+    rho_m = cfg.get("contact.mud_density", 0.0)
+    _positive("contact.mud_density", rho_m, allow_zero=True)
+    md, inc = survey(cfg)
+    area = _per_element([math.pi / 4 * (t.outer_diameter ** 2 - t.inner_diameter ** 2) for _, t, _, _ in secs], counts)
+    rho = _per_element([t.density for _, t, _, _ in secs], counts)
+    r_o = _per_element([0.5 * t.outer_diameter for _, t, _, _ in secs], counts)
+    per_len = rho * GRAVITY * area * (1.0 - np.asarray(rho_m)[..., None] / rho) * r_o
+    upper = np.sin(np.interp(depth[:-1] + 0.25 * le, md, inc))
+    lower = np.sin(np.interp(depth[:-1] + 0.75 * le, md, inc))
+    half = 0.5 * le * per_len
+    pad = np.zeros(half.shape[:-1] + (1,))
+    node = np.concatenate([half * upper, pad], -1) + np.concatenate([pad, half * lower], -1)
+    return np.asarray(mus)[..., None] * node, np.asarray(mud)[..., None] * node, eps
