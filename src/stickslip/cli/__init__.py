@@ -20,7 +20,7 @@ from ..errors import StickSlipError
 
 __all__ = ["main"]
 
-SUBCOMMANDS = ("simulate", "sweeps", "experiment", "sensitivity")
+SUBCOMMANDS = ("simulate", "modes", "sweeps", "experiment", "sensitivity")
 
 
 class Parser(argparse.ArgumentParser):

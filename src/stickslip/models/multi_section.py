@@ -40,8 +40,8 @@ from ._multi_section_build import SCHEMA, MultiSection, build
 from .base import Model, Variable
 
 # ---- scalar parameters; then the top-drive block, the friction block and the per-node/element arrays
-NEL, C_BIT, EPS, TAU, TREF, KTOT, JB, CSUM = range(8)
-TD0 = 8  # top-drive block: mode, damping, torque, speed, kp, ki
+NEL, C_BIT, EPS, TAU, TREF, KTOT, JB, CSUM, TSMIN = range(9)
+TD0 = 9  # top-drive block: mode, damping, torque, speed, kp, ki
 TD_MODE, TD_C, TD_T, TD_W, TD_KP, TD_KI = range(6)
 F0 = TD0 + 6
 A0 = F0 + NF  # start of the arrays
@@ -97,7 +97,10 @@ def drive_torque(P, o, w_top, e):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def static_torque(P):
-    return _static(P, F0)
+    """The bit's static limit (N·m), never below ``P[TSMIN]`` (1e-12 of the torque scale, at least
+    1e-9 N·m): with a zero limit (bit off bottom) a stuck bit under zero torque would break away and
+    re-stick at the same instant, for ever; the floor lets it break away once its torque grows."""
+    return max(_static(P, F0), P[TSMIN])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -245,7 +248,9 @@ def kernel_module(n: int):
     mod.NS, mod.NOUT, mod.BIT_ANGLE, mod.BIT_SPEED = 2 * n + 3, NOUT, BIT_ANGLE, 2 * n + 1
     for name in _FUNCTIONS:
         setattr(mod, name, globals()[name])
-    text = inspect.getsource(sys.modules[__name__])
+    text = inspect.getsource(sys.modules[__name__])  # the kernel's part only (Python-side edits keep the cache)
+    text = text[text.index("# ---- scalar parameters"):text.index("# ---------------------------------------------------------"
+                                                                   "--------- declaration")]
     mod.__kernel_source__ = f"# n = {n}\n# {hashlib.sha256(text.encode()).hexdigest()}\n"
     sys.modules[mod.__name__] = mod
     return mod
@@ -267,6 +272,7 @@ def pack(p: MultiSection, n: int):
     P[:, EPS] = p.regularization_speed
     P[:, TAU] = p.time_scale
     P[:, TREF] = np.maximum(p.friction.static_torque, np.sum(p.wall_static, axis=-1))
+    P[:, TSMIN] = np.maximum(1e-12 * P[:, TREF], 1e-9)
     P[:, KTOT] = p.series_stiffness
     P[:, JB] = np.sum(p.node_inertia[..., 1:], axis=-1)
     P[:, CSUM] = p.bit_damping + p.top_damping + np.sum(p.mud_damping, axis=-1)

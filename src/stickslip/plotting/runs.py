@@ -15,7 +15,7 @@ __all__ = ["plot_timeseries", "plot_phase", "plot_friction", "plot_run", "torque
 
 def torque_unit(ds):
     """(scale, label) for torques: kN·m for a drill string, N·m for the rig."""
-    return (1e-3, "kN·m") if ds.attrs.get("model") == "drill_string" else (1.0, "N·m")
+    return (1e-3, "kN·m") if ds.attrs.get("model") in ("drill_string", "multi_section") else (1.0, "N·m")
 
 
 def _title(ds, what):
@@ -124,6 +124,15 @@ def plot_run(ds, prefix) -> list[Path]:
     out = []
     for fn, path in zip((plot_timeseries, plot_phase, plot_friction), run_figure_paths(prefix)):
         fig = fn(ds)
+        save_figure(fig, path, dpi=120)
+        plt.close(fig)
+        out.append(path)
+    if "depth" in ds.dims:  # a string model: also its depth–time picture, PREFIX_depth.png
+        from .depth import plot_depth_time
+
+        first = run_figure_paths(prefix)[0]
+        path = first.with_name(first.name.replace("_timeseries", "_depth"))
+        fig = plot_depth_time(ds)
         save_figure(fig, path, dpi=120)
         plt.close(fig)
         out.append(path)
