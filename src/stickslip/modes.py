@@ -49,7 +49,7 @@ def chain_frequencies(k, J, *, top="fixed", bit="free", n=3, top_spring=0.0):
 
 def _two_dof(p, top, bit, n):
     J1, J2, k = float(p.bit_inertia), float(p.top_inertia), float(p.stiffness)
-    ki = float(p.ki) if p.top_mode == "pi" else 0.0
+    ki = float(p.ki) if top == "drive" else 0.0  # only the PI drive ties the top to the ground
     if top == "fixed":
         w2 = [] if bit == "fixed" else [k / J1]
     elif bit == "fixed":
