@@ -195,9 +195,10 @@ def test_break_off_torque_of_a_string_lying_in_a_60_degree_hole():
     assert moving.size, "the bit never moved"
     i = moving[0]
     assert float(ds.surface_torque[i]) == pytest.approx(T_bo, rel=0.01)
-    # the bit stays put (creeping at most, within the regularisation band) until the torque is near T_bo
+    # the bit stays stuck (creeping within the regularisation band |ω| < ε) until the torque is near T_bo
     low = ds.surface_torque.values[:i] < 0.98 * T_bo
-    assert low.sum() > 0.5 * i and np.abs(ds.bit_speed.values[:i][low]).max() < 0.01 * v
+    eps = c.params.regularization_speed
+    assert low.sum() > 0.5 * i and np.abs(ds.bit_speed.values[:i][low]).max() < eps
     # the string turns steadily afterwards, the surface holding the sliding torque
     assert float(ds.surface_torque[-1]) == pytest.approx(T_bo, rel=0.02)
 
