@@ -35,8 +35,10 @@ DURATION = 60.0
 
 
 def config(n, rtol=1e-6):
-    return ss.load_config(WELL).replace({"discretization.elements": n, "simulation.duration": DURATION,
-                                         "simulation.rtol": rtol})
+    d = ss.load_config(WELL).to_dict()
+    d["discretization"] = {"elements": n}
+    d["simulation"].update(duration=DURATION, rtol=rtol)
+    return ss.load_config(d)
 
 
 def engine_run(cfg, repeats=3):

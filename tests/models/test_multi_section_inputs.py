@@ -105,3 +105,37 @@ def test_two_dof_closed_forms():
     assert free[0] == pytest.approx(np.sqrt(p.stiffness * (1 / p.bit_inertia + 1 / p.top_inertia)) / (2 * np.pi))
     with pytest.raises(ss.ConfigError, match="^top: must be one of"):
         ss.natural_frequencies(cfg, top="clamped")
+
+
+def test_run_with_depth_saves_loads_and_plots(tmp_path):
+    from stickslip.io import load_dataset
+
+    cfg = copy.deepcopy(BASE)
+    cfg["discretization"] = {"elements": 3}
+    cfg["simulation"] = {"duration": "5 s", "output_step": "0.01 s"}
+    ds = ss.simulate(cfg)
+    assert ds.string_speed.dims == ("time", "depth") and ds.depth.values[-1] == pytest.approx(2200.0)
+    assert np.allclose(ds.string_speed.isel(depth=-1), ds.bit_speed) and np.allclose(ds.string_speed.isel(depth=0), ds.top_speed)
+    ds.stickslip.save(tmp_path / "run.nc")
+    back = load_dataset(tmp_path / "run.nc")
+    assert back.string_torque.dims == ("time", "depth")
+    paths = ds.stickslip.plot(tmp_path / "run")
+    assert (tmp_path / "run_depth.png") in [type(tmp_path)(p) for p in paths]
+    assert (tmp_path / "run_depth.png").stat().st_size > 10_000
+
+
+def test_sweeps_run_on_the_multi_section_model_unchanged():
+    cfg = copy.deepcopy(BASE)
+    del cfg["contact"]  # (wall contact at the bit node can stall the bit's events: docs/multi_section.md)
+    cfg["discretization"] = {"elements": 3}
+    cfg["simulation"] = {"duration": "60 s"}
+    m = ss.stick_slip_map(cfg, x=("top_drive.speed", "30rpm:150rpm:3"), y=("bit.wob", "50kN:150kN:2"))
+    assert m.regime.shape == (2, 3) or m.regime.shape == (3, 2)
+    assert not any(str(s).startswith("failed") for s in np.ravel(m.status.values))
+    b = ss.bifurcation(cfg, "top_drive.speed", "30rpm:150rpm:4", initial="both")
+    assert not any(str(s).startswith("failed") for s in np.ravel(b.status.values))
+    # a swept length that changes the element count is refused; one that keeps it (elements = N) runs
+    ss.stick_slip_map(cfg, x=("section[0].length", "1000m:2000m:2"), y=("bit.wob", "50kN:150kN:2"))
+    cfg["discretization"] = {"element_length": "1000 m"}
+    bad = ss.stick_slip_map(cfg, x=("section[0].length", "1000m:3000m:2"), y=("bit.wob", "50kN:150kN:2"))
+    assert all("section[0].length: cannot be swept" in str(s) for s in np.ravel(bad.status.values))

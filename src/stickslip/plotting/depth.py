@@ -3,35 +3,45 @@ torsional waves show as the diagonals they run along."""
 
 from __future__ import annotations
 
+import numpy as np
+
 from ..units import RPM_PER_RAD_S as RPM
 
 __all__ = ["plot_depth_time"]
 
 
-def plot_depth_time(ds, *, variable="string_speed", window=None, ax=None):
+def plot_depth_time(ds, *, variable="string_speed", window=None):
     """Colour map of ``string_speed`` (rpm) or ``string_torque`` (kN·m) over time (x) and measured
-    depth (y, downwards), with the wave's travel time Σ L/c marked; returns the figure."""
+    depth (y, downwards): the whole run (or ``window``), and beside it its first five travel times
+    Σ L/c, where the wave from the top runs down and back along the dashed line; returns the figure."""
     import matplotlib.pyplot as plt
 
     if variable not in ("string_speed", "string_torque"):
         raise ValueError(f"variable must be string_speed or string_torque, got {variable!r}")
-    d = ds if window is None else ds.sel(time=slice(*window))
+    tw = float(ds.attrs.get("wave_time") or 0.0)
+    t0 = float(ds.time.values[0])
+    zoom = tw > 0 and float(ds.time.values[-1]) - t0 > 10 * tw
+    fig, axes = plt.subplots(1, 2 if zoom else 1, figsize=(12 if zoom else 9, 4.5), constrained_layout=True,
+                             squeeze=False, gridspec_kw={"width_ratios": [2, 1]} if zoom else None)
     scale, label = (RPM, "speed (rpm)") if variable == "string_speed" else (1e-3, "torque (kN·m)")
-    if ax is None:
-        fig, ax = plt.subplots(figsize=(9, 4.5), constrained_layout=True)
-    else:
-        fig = ax.figure
-    z = d[variable].values.T * scale
-    mesh = ax.pcolormesh(d.time.values, d.depth.values, z, shading="auto", cmap="viridis", rasterized=True)
-    ax.invert_yaxis()
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("measured depth (m)")
-    fig.colorbar(mesh, ax=ax, label=label)
-    tw = ds.attrs.get("wave_time")
-    if tw:
-        t0 = float(d.time.values[0])
-        L = float(d.depth.values[-1])
-        ax.plot([t0, t0 + tw, t0 + 2 * tw], [0, L, 0], "w--", lw=0.8, label=f"Σ L/c = {tw:.3g} s, down and back")
-        ax.legend(loc="lower right", fontsize=8)
-    ax.set_title(f"{label.split(' ')[0]} along the string ({ds.attrs.get('elements', '?')} elements)")
+    spans = [window] + ([(t0, t0 + 5 * tw)] if zoom else [])
+    whole = (ds if window is None else ds.sel(time=slice(*window)))[variable].values * scale
+    lim = dict(vmin=float(np.nanmin(whole)), vmax=float(np.nanmax(whole)))
+    for ax, span in zip(axes[0], spans):
+        d = ds if span is None else ds.sel(time=slice(*span))
+        mesh = ax.pcolormesh(d.time.values, d.depth.values, d[variable].values.T * scale, shading="auto",
+                             cmap="viridis", rasterized=True, **lim)
+        ax.set_ylim(float(d.depth.values[-1]), 0.0)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("measured depth (m)")
+        if tw > 0 and span is not None:
+            L = float(d.depth.values[-1])
+            ax.plot([span[0] + q * tw for q in range(5)], [0, L, 0, L, 0], "w--", lw=0.8,
+                    label=f"Σ L/c = {tw:.3g} s, down and back")
+            ax.legend(loc="lower right", fontsize=8)
+    fig.colorbar(mesh, ax=axes[0].tolist(), label=label)
+    name = label.split(" ")[0]
+    axes[0, 0].set_title(f"{name} along the string ({ds.attrs.get('elements', '?')} elements)")
+    if zoom:
+        axes[0, 1].set_title(f"the first {5 * tw:.2g} s: the wave from the top")
     return fig

@@ -47,7 +47,7 @@ def plot_timeseries(ds, *, ax=None, window=None):
     ax[0].set_title(_title(ds, "Time series"))
     ax[1].plot(t, d.bit_torque * s, lw=1.0, label="torque on bit")
     if "surface_torque" in d:
-        ax[1].plot(t, d.surface_torque * s, lw=1.0, label="surface torque" if ds.attrs.get("model") == "drill_string" else "motor torque kT·i")
+        ax[1].plot(t, d.surface_torque * s, lw=1.0, label="surface torque" if ds.attrs.get("model") in ("drill_string", "multi_section") else "motor torque kT·i")
     ax[1].set_ylabel(f"torque ({unit})")
     ax[1].set_xlabel("time (s)")
     ax[1].legend(loc="upper right", fontsize=8)
