@@ -4,6 +4,7 @@ Public API (everything else is internal)::
 
     load_config, Config            parameters from TOML files or dicts, with units
     simulate, metrics              one run and its steady-state metrics
+    natural_frequencies            linear torsional modes of a string
     bifurcation, stick_slip_map    sweeps over one or two config keys
     periodic_orbit, continuation   periodic orbits, Floquet multipliers, complete bifurcation diagrams
     basins                         basins of attraction of the initial state, with the separatrix
@@ -19,6 +20,7 @@ from .errors import ConfigError, DataError, StickSlipError
 from .experiment import identify, measured_metrics, read_measurement
 from .metrics import metrics
 from .orbits import basins, continuation, periodic_orbit
+from .modes import natural_frequencies
 from .sensitivity import sensitivity
 from .sweep.bifurcation import bifurcation
 from .sweep.maps import stick_slip_map
@@ -27,5 +29,5 @@ from .simulate import simulate
 __all__ = ["Config", "load_config", "simulate", "metrics", "bifurcation", "stick_slip_map", "sensitivity",
            "periodic_orbit", "continuation", "basins",
            "read_measurement", "measured_metrics", "identify", "tune", "reflection_coefficient",
-           "linear_stability", "ConfigError", "DataError", "StickSlipError"]
+           "linear_stability", "natural_frequencies", "ConfigError", "DataError", "StickSlipError"]
 __version__ = "0.1.0"

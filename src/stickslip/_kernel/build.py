@@ -53,7 +53,8 @@ def _digest(kernel) -> str:
     h = hashlib.sha256()
     for name in ("engine.py", "codes.py", "layout.py", "friction.py", "build.py"):
         h.update((HERE / name).read_bytes())
-    h.update(inspect.getsource(kernel).encode())
+    source = getattr(kernel, "__kernel_source__", None)  # a generated kernel module (models.base)
+    h.update((source if source is not None else inspect.getsource(kernel)).encode())
     for dep in getattr(kernel, "KERNEL_DEPENDENCIES", ()):  # modules the kernel's functions inline
         h.update(inspect.getsource(dep).encode())
     import numba
