@@ -69,6 +69,16 @@ def _interp(x, xp, fp):
 
 
 @njit(cache=True, error_model="numpy")
+def contact_torque(P, o, tw, tT, mode, speed, held):
+    """Friction torque (N·m) on a contact in ``mode``: stuck (0), it is ``held``, the torque the
+    contact must hold; slipping in direction ``s = ±1``, it is ``s · T_dyn(max(s·speed, 0))``."""
+    if mode == 0:
+        return held
+    s = 1.0 if mode > 0 else -1.0
+    return s * dynamic_torque(P, o, tw, tT, max(s * speed, 0.0))
+
+
+@njit(cache=True, error_model="numpy")
 def static_torque(P, o):
     """Static friction limit (N·m): the largest torque a stuck contact holds."""
     return P[o + F_TS]

@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from .._kernel.codes import STUCK
-from .._kernel.friction import NF, dynamic_torque, pack_friction
+from .._kernel.friction import NF, contact_torque, dynamic_torque, pack_friction
 from .._kernel.friction import static_torque as _static
 from ..config import COMMON, TUBE, _derived, _either, _tube, _tube_partial
 from ..errors import ConfigError
@@ -81,10 +81,7 @@ def top_torque(P, y):
 @njit(cache=True, error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
     """Friction torque on the bit (N·m) in ``mode`` (stuck: it balances the string)."""
-    if mode == STUCK:
-        return stuck_torque(P, tw, tT, y)
-    s = 1.0 if mode > 0 else -1.0
-    return s * dynamic_torque(P, F0, tw, tT, max(s * y[W1], 0.0))
+    return contact_torque(P, F0, tw, tT, mode, y[W1], stuck_torque(P, tw, tT, y))
 
 
 @njit(cache=True, inline="always", error_model="numpy")

@@ -33,7 +33,7 @@ import numpy as np
 from numba import njit
 
 from .._kernel.codes import STUCK
-from .._kernel.friction import NF, dynamic_torque, pack_friction
+from .._kernel.friction import NF, contact_torque, dynamic_torque, pack_friction
 from .._kernel.friction import static_torque as _static
 from . import register
 from ._multi_section_build import SCHEMA, MultiSection, build
@@ -112,11 +112,7 @@ def stuck_torque(P, tw, tT, y):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
-    if mode == STUCK:
-        return stuck_torque(P, tw, tT, y)
-    n = int(P[NEL])
-    s = 1.0 if mode > 0 else -1.0
-    return s * dynamic_torque(P, F0, tw, tT, max(s * y[2 * n + 1], 0.0))
+    return contact_torque(P, F0, tw, tT, mode, y[2 * int(P[NEL]) + 1], stuck_torque(P, tw, tT, y))
 
 
 @njit(cache=True, error_model="numpy")

@@ -18,7 +18,7 @@ import numpy as np
 from numba import njit
 
 from .._kernel.codes import STUCK
-from .._kernel.friction import NF, dynamic_torque, pack_friction
+from .._kernel.friction import NF, contact_torque, dynamic_torque, pack_friction
 from .._kernel.friction import static_torque as _static
 from ..config import COMMON
 from ..params import TestRig
@@ -53,10 +53,7 @@ def static_torque(P):
 
 @njit(cache=True, error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
-    if mode == STUCK:
-        return stuck_torque(P, tw, tT, y)
-    s = 1.0 if mode > 0 else -1.0
-    return s * dynamic_torque(P, F0, tw, tT, max(s * y[W1], 0.0))
+    return contact_torque(P, F0, tw, tT, mode, y[W1], stuck_torque(P, tw, tT, y))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
