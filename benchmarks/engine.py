@@ -45,11 +45,12 @@ from reference import last_cycle, reference_run  # noqa: E402
 import stickslip  # noqa: E402
 from stickslip.metrics import sampled_metrics  # noqa: E402
 from stickslip.sweep.runner import prepare, run_points, summarize  # noqa: E402
-from stickslip.sweep.threads import run_chunked  # noqa: E402
+from stickslip.sweep.threads import n_threads, run_chunked  # noqa: E402
 
 NL = ROOT / "benchmarks" / "configs" / "navarro_lopez.toml"
 FULL = ROOT / "examples" / "full_scale.toml"
 T_END = 300.0
+RTOLS = (1e-8, 1e-6, 1e-5)  # the issue's bound is 1e-4 relative error on peak and period
 EPS = 1e-3
 DT = 0.01
 
@@ -71,7 +72,7 @@ def timed(fn, repeat=3):
 
 def split(cfg, pts, repeat=3):
     """Wall time per point of preparation, kernel and summary (best of ``repeat``)."""
-    eng = cfg.spec.engine
+    eng = cfg.spec.engine_for(cfg.params)
     best = None
     for _ in range(repeat):
         t0 = time.perf_counter()
@@ -85,6 +86,14 @@ def split(cfg, pts, repeat=3):
         cur = np.array([t1 - t0, t2 - t1, t3 - t2]) / len(pts)
         best = cur if best is None or cur.sum() < best.sum() else best
     return best, out
+
+
+def one_thread(cfg, pts):
+    """Kernel wall time per point on one thread (the batch loop called directly), best of 3."""
+    eng = cfg.spec.engine_for(cfg.params)
+    Pm, Gm, Y0, M0, tw, tT, _ = prepare(cfg, pts)
+    R = np.empty((len(pts), eng.NR))
+    return timed(lambda: eng.run_batch(Pm, tw, tT, Y0, M0, Gm, R))[0] / len(pts)
 
 
 # ------------------------------------------------------------------ the peers: smoothed torque-mode 2-DOF
@@ -150,7 +159,7 @@ def navarro_lopez(n, scipy_points):
     base = stickslip.load_config(NL)
     pts = nl_points(n)
     rows = {}
-    for rtol in (1e-8, 1e-6):
+    for rtol in RTOLS:
         cfg = base.replace({"simulation.rtol": rtol})
         run_points(cfg, pts[:4])  # warm
         cost, out = split(cfg, pts)
@@ -184,12 +193,13 @@ def navarro_lopez(n, scipy_points):
     regimes = {k: int(v) for k, v in zip(*np.unique(out8["regime"], return_counts=True))}
     print(f"   regimes at rtol 1e-8: {regimes}; converged {np.mean(out8['status'] == 'converged'):.1%}")
     print(f"   {'method':44s} {'us/point':>9s} {'prep':>6s} {'kernel':>7s} {'summary':>8s} {'scipy/x':>8s} "
-          f"{'peak err':>9s} {'period err':>10s}")
-    for rtol, (cost, _) in rows.items():
+          f"{'peak err':>9s} {'period err':>10s} {'regimes as 1e-8':>16s}")
+    for rtol, (cost, out) in rows.items():
         tot = cost.sum()
+        same = np.mean(out["regime"] == out8["regime"])
         print(f"   {'engine rtol ' + format(rtol, 'g') + ' (event-driven DP5, 2 cores)':44s} {tot * 1e6:9.1f} "
               f"{cost[0] * 1e6:6.1f} {cost[1] * 1e6:7.1f} {cost[2] * 1e6:8.1f} {t_scipy / tot:8.0f} "
-              f"{err[rtol][0]:9.1e} {err[rtol][1]:10.1e}")
+              f"{err[rtol][0]:9.1e} {err[rtol][1]:10.1e} {same:16.2%}")
     print(f"   {'scipy solve_ivp LSODA tanh, Python loop':44s} {t_scipy * 1e6:9.0f} {'':6s} {'':7s} {'':8s} "
           f"{1:8.0f} {s_err[0]:9.1e} {s_err[1]:10.1e}")
     if nbl is None:
@@ -199,6 +209,9 @@ def navarro_lopez(n, scipy_points):
               f"{t_scipy / nbl[0]:8.0f} {nbl[1]:9.1e} {nbl[2]:10.1e}" + ("" if nbl[3] else "  (LSODA failures)"))
         for rtol, (cost, _) in rows.items():
             print(f"   engine rtol {rtol:g} is {nbl[0] / cost.sum():.0f}x numbalsoda")
+    serial = one_thread(base.replace({"simulation.rtol": 1e-6}), pts)
+    print(f"   kernel on one thread at rtol 1e-6: {serial * 1e6:.1f} us/point; on {n_threads()} threads "
+          f"{serial / rows[1e-6][0][1]:.2f}x faster")
     print(f"   accuracy on {len(sample)} stick-slip points against DOP853 rtol 1e-12 with events\n")
 
 

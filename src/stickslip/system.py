@@ -31,7 +31,8 @@ def model_of(params):
 
 def engine_of(params):
     """The compiled engine of a record's (or config's) model."""
-    return model_of(params).engine_for(params)
+    record = getattr(params, "params", params)  # a Config holds its record
+    return model_of(record).engine_for(record)
 
 
 def pack(params, n=None):

@@ -37,6 +37,7 @@ from stickslip._kernel.codes import (
     AUTO, RG_OSCILLATING, RG_STEADY, RG_STICK_SLIP, RG_STUCK, RG_UNKNOWN, ST_CONVERGED, ST_FAIL_NONFINITE,
     ST_FAIL_STEP, ST_FAIL_STEPS, ST_NO_EQUILIBRIUM, ST_NOT_CONVERGED, ST_RUNAWAY, STUCK,
 )
+from stickslip._kernel.linalg import solve_in_place as _solve_in_place
 from stickslip._kernel.layout import (
     G_INIT, G_MAXSTEPS, G_RTOL, G_SSTOL, G_STOP, G_TEND, INIT_EQUILIBRIUM, INIT_GIVEN, INIT_REST,
     INIT_STABLE, NRH, R_MAX, R_MEAN, R_MIN, R_MODE, R_NSTEPS, R_PERIOD, R_REGIME, R_STATUS, R_STICK, R_T,
@@ -50,6 +51,15 @@ A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
 A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
 A61, A62, A63, A64, A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0
 B1, B3, B4, B5, B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
+TABLEAU = np.array([  # rows 1-5: the stages' A; row 6: the solution's B (the last stage, FSAL)
+    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [A21, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [A31, A32, 0.0, 0.0, 0.0, 0.0],
+    [A41, A42, A43, 0.0, 0.0, 0.0],
+    [A51, A52, A53, A54, 0.0, 0.0],
+    [A61, A62, A63, A64, A65, 0.0],
+    [B1, 0.0, B3, B4, B5, B6],
+])
 E1, E3, E4, E5, E6, E7 = (-71.0 / 57600.0, 71.0 / 16695.0, -71.0 / 1920.0, 17253.0 / 339200.0,
                           -22.0 / 525.0, 1.0 / 40.0)
 # quartic dense output (Shampine 1986, as in scipy's RK45): y(θ) = y0 + h Σ_j K_j Σ_k DP[j,k] θ^(k+1)
@@ -65,38 +75,54 @@ DP = np.array([
 
 NB = 16  # Poincaré section ring buffer
 MAXLAG = 6  # longest period (in returns to the section) recognised
-EV_ZERO = 0  # slip: s·Ω1 reaches zero
-EV_BREAK = 1  # stuck: |torque to hold| − T_static reaches zero
-EV_ACCEL = 2  # slip: dΩ1/dt changes sign (extremum of the bit speed)
+# The functions of the integrator's inner loop allocate nothing, and are compiled without numba's
+# reference counting (``_nrt=False``): with it, every array argument a function passes on to a
+# callee costs an atomic increment and decrement on each call (shared across threads: contended),
+# which was most of the cost of a step.
+# Integers passed as arguments are int64 *values* (np.int64), not Python ints: numba compiles a
+# callee once per distinct literal argument (a Literal[int] type each), which multiplies the compile
+# time; the branches they select are folded by LLVM all the same.
+AUTO, STUCK = np.int64(AUTO), np.int64(STUCK)
+RG_OSCILLATING, RG_STEADY, RG_STICK_SLIP = np.int64(RG_OSCILLATING), np.int64(RG_STEADY), np.int64(RG_STICK_SLIP)
+RG_STUCK, RG_UNKNOWN = np.int64(RG_STUCK), np.int64(RG_UNKNOWN)
+ZERO, ONE = np.int64(0), np.int64(1)  # counters start at ZERO
+EV_ZERO = np.int64(0)  # slip: s·Ω1 reaches zero
+EV_BREAK = np.int64(1)  # stuck: |torque to hold| − T_static reaches zero
+EV_ACCEL = np.int64(2)  # slip: dΩ1/dt changes sign (extremum of the bit speed)
+ROW0, ROW1, ROW6 = np.int64(0), np.int64(1), np.int64(6)  # rows of the stage array K, or of a derivative array
 NR = NRH + NS  # summary vector: header and final state
 NSCAN = 512  # grid of the scan for the fastest steady speed
 
 
 # ------------------------------------------------------------------ one step
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _step(P, tw, tT, mode, y, h, K, yt, ynew):
-    """One DP5 step of size h from y; K[0] = f(y) on entry, K[1..6] and ynew on exit (FSAL)."""
+    """One DP5 step of size h from y; K[0] = f(y) on entry, K[1..6] and ynew on exit (FSAL).
+
+    The model's ``rhs`` is called from these two sites (numba inlines it here when the model declares
+    it ``inline="always"``); everywhere else the engine calls it through :func:`_rhs`."""
+    for s in range(1, 6):
+        for i in range(NS):
+            acc = 0.0
+            for r in range(s):
+                acc += TABLEAU[s, r] * K[r, i]
+            yt[i] = y[i] + h * acc
+        rhs(P, tw, tT, mode, yt, K, s)
     for i in range(NS):
-        yt[i] = y[i] + h * (A21 * K[0, i])
-    rhs(P, tw, tT, mode, yt, K, 1)
-    for i in range(NS):
-        yt[i] = y[i] + h * (A31 * K[0, i] + A32 * K[1, i])
-    rhs(P, tw, tT, mode, yt, K, 2)
-    for i in range(NS):
-        yt[i] = y[i] + h * (A41 * K[0, i] + A42 * K[1, i] + A43 * K[2, i])
-    rhs(P, tw, tT, mode, yt, K, 3)
-    for i in range(NS):
-        yt[i] = y[i] + h * (A51 * K[0, i] + A52 * K[1, i] + A53 * K[2, i] + A54 * K[3, i])
-    rhs(P, tw, tT, mode, yt, K, 4)
-    for i in range(NS):
-        yt[i] = y[i] + h * (A61 * K[0, i] + A62 * K[1, i] + A63 * K[2, i] + A64 * K[3, i] + A65 * K[4, i])
-    rhs(P, tw, tT, mode, yt, K, 5)
-    for i in range(NS):
-        ynew[i] = y[i] + h * (B1 * K[0, i] + B3 * K[2, i] + B4 * K[3, i] + B5 * K[4, i] + B6 * K[5, i])
-    rhs(P, tw, tT, mode, ynew, K, 6)
+        acc = 0.0
+        for r in range(6):
+            acc += TABLEAU[6, r] * K[r, i]
+        ynew[i] = y[i] + h * acc
+    rhs(P, tw, tT, mode, ynew, K, ROW6)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _rhs(P, tw, tT, mode, y, D, j):
+    """The model's right-hand side, for every call but the integrator's stages (one compiled copy)."""
+    rhs(P, tw, tT, mode, y, D, j)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _error_norm(y, ynew, K, h, rtol, sc):
     s = 0.0
     for i in range(NS):
@@ -106,7 +132,7 @@ def _error_norm(y, ynew, K, h, rtol, sc):
     return math.sqrt(s / NORM_STATES)
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _dense(y, K, h, th, out):
     """State at fraction θ of the step (quartic interpolant, 4th order)."""
     t2 = th * th
@@ -124,18 +150,18 @@ def _dense(y, K, h, th, out):
 
 
 # ------------------------------------------------------------------ events
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _event(kind, P, tw, tT, mode, y, K, h, th, ytmp, dtmp):
     _dense(y, K, h, th, ytmp)
     if kind == EV_ZERO:
         return (1.0 if mode > 0 else -1.0) * ytmp[BIT_SPEED]
     if kind == EV_BREAK:
         return abs(stuck_torque(P, tw, tT, ytmp)) - static_torque(P)
-    rhs(P, tw, tT, mode, ytmp, dtmp, 0)
+    _rhs(P, tw, tT, mode, ytmp, dtmp, ROW0)
     return dtmp[0, BIT_SPEED]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _locate(kind, P, tw, tT, mode, y, K, h, a, ga, b, gb, ytmp, dtmp):
     """Illinois (modified regula falsi) root of an event function on θ ∈ [a, b]; returns θ."""
     side = 0
@@ -160,7 +186,7 @@ def _locate(kind, P, tw, tT, mode, y, K, h, a, ga, b, gb, ytmp, dtmp):
     return c
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp):
     """Fraction θ ≤ 1 of the step at which the mode's switching function crosses zero, or 2.
 
@@ -187,7 +213,7 @@ def _switch_event(P, tw, tT, mode, y, ynew, K, hh, Ts, ytmp, dtmp):
     return 2.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _new_mode(P, tw, tT, mode, y, Ts, D):
     """Mode after a switching event at state y (the bit speed is set to zero at a stop).
 
@@ -199,7 +225,7 @@ def _new_mode(P, tw, tT, mode, y, Ts, D):
     if mode == STUCK:
         tq = stuck_torque(P, tw, tT, y)
         if abs(tq) <= Ts:
-            rhs(P, tw, tT, STUCK, y, D, 0)
+            _rhs(P, tw, tT, STUCK, y, D, ROW0)
             eps = 1e-6
             for i in range(NS):
                 D[0, i] = y[i] + eps * D[0, i]
@@ -213,7 +239,7 @@ def _new_mode(P, tw, tT, mode, y, Ts, D):
     return 1 if tq > 0.0 else -1
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def initial_mode(P, tw, tT, y):
     """Mode of a state: the sign of the bit speed, or at zero stuck if the static limit holds."""
     if y[BIT_SPEED] > 0.0:
@@ -239,44 +265,10 @@ def _jacobian(P, tw, tT, mode, y, sc, idx, n, J, F):
         ym[:] = y
         yp[j] += d
         ym[j] -= d
-        rhs(P, tw, tT, mode, yp, F, 0)
-        rhs(P, tw, tT, mode, ym, F, 1)
+        _rhs(P, tw, tT, mode, yp, F, ROW0)
+        _rhs(P, tw, tT, mode, ym, F, ROW1)
         for r in range(n):
             J[r, c] = (F[0, idx[r]] - F[1, idx[r]]) / (2.0 * d)
-
-
-@njit(cache=True, error_model="numpy")
-def _solve_in_place(A, b, n):
-    """Solve A x = b by Gaussian elimination with partial pivoting; x overwrites b.
-    Returns False if A is singular to working precision (A is destroyed)."""
-    scale = 0.0
-    for i in range(n):
-        for j in range(n):
-            scale = max(scale, abs(A[i, j]))
-    if scale == 0.0:
-        return False
-    for c in range(n):
-        p = c
-        for r in range(c + 1, n):
-            if abs(A[r, c]) > abs(A[p, c]):
-                p = r
-        if abs(A[p, c]) <= 1e-13 * scale:
-            return False
-        if p != c:
-            for j in range(n):
-                A[c, j], A[p, j] = A[p, j], A[c, j]
-            b[c], b[p] = b[p], b[c]
-        for r in range(c + 1, n):
-            m = A[r, c] / A[c, c]
-            for j in range(c, n):
-                A[r, j] -= m * A[c, j]
-            b[r] -= m * b[c]
-    for c in range(n - 1, -1, -1):
-        acc = b[c]
-        for j in range(c + 1, n):
-            acc -= A[c, j] * b[j]
-        b[c] = acc / A[c, c]
-    return True
 
 
 @njit(cache=True, error_model="numpy")
@@ -298,7 +290,7 @@ def _newton(P, tw, tT, mode, y, sc, tau, idx, n):
     f = np.empty(n)
     yeq = y.copy()
     for _ in range(30):
-        rhs(P, tw, tT, mode, yeq, F, 0)
+        _rhs(P, tw, tT, mode, yeq, F, ROW0)
         small = True
         for r in range(n):
             f[r] = F[0, idx[r]]
@@ -376,7 +368,7 @@ def stuck_for_good(P, tw, tT, y, sc, tau):
     """
     idx = np.empty(NS, dtype=np.int64)
     nd = dynamic_states(P, idx)
-    n = 0
+    n = ZERO
     for r in range(nd):
         if idx[r] != BIT_SPEED:
             idx[n] = idx[r]
@@ -472,7 +464,7 @@ def point_scales(P, tw, tT, sc):
 
 
 # ------------------------------------------------------------------ output and summaries
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _record(P, tw, tT, mode, st, io, out_y, out_o, out_mode):
     for i in range(NS):
         out_y[io, i] = st[i]
@@ -796,10 +788,10 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
     ynew = np.empty(NS)
     ytmp = np.empty(NS)
     dtmp = np.empty((1, NS))
-    rhs(P, tw, tT, mode, y, K, 0)
+    _rhs(P, tw, tT, mode, y, K, ROW0)
 
     nout = out_t.shape[0]
-    io = 0
+    io = ZERO
     while io < nout and out_t[io] <= 0.0:
         _record(P, tw, tT, mode, y, io, out_y, out_o, out_mode)
         io += 1
@@ -858,7 +850,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
             # a bit that broke away at the limit turns back at once (its acceleration is rounding):
             # it has not broken away; take this step stuck, without looking for a breakaway in it
             mode = STUCK
-            rhs(P, tw, tT, mode, y, K, 0)
+            _rhs(P, tw, tT, mode, y, K, ROW0)
             graze = True
             continue
         if mode != STUCK:
@@ -905,7 +897,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                     if nsec - sec_base >= 2 and not decayed and not (converged and res[R_REGIME] == RG_STEADY):
                         m = _repeat_lag(sec_y, nsec, sc, sstol, nsec - 1 - sec_base)
                         if m > 0:
-                            _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, 1, res)
+                            _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, ONE, res)
                             if _classify_cycle(P, tw, tT, mode, ytmp, sc, tau, sstol, res):
                                 converged = True
                                 status = ST_CONVERGED
@@ -943,7 +935,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                             sec_y[(nsec - 1) % NB, :] = ystar
                             sec_base = nsec - 1
                             njump += 1
-                            rhs(P, tw, tT, mode, y, K, 0)
+                            _rhs(P, tw, tT, mode, y, K, ROW0)
                             stat_since = -1.0
                             stat_checked = False
                             h = hh
@@ -971,7 +963,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
             if mode == STUCK and new != STUCK:
                 nbreak += 1
             mode = new
-            rhs(P, tw, tT, mode, y, K, 0)
+            _rhs(P, tw, tT, mode, y, K, ROW0)
             stat_since = -1.0
             stat_checked = False
             h = hh
@@ -1013,7 +1005,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 wait = _near_equilibrium(P, tw, tT, mode, y, sc, tau, ystar)
                 if wait == 0.0:
                     y[:] = ystar
-                    rhs(P, tw, tT, mode, y, K, 0)
+                    _rhs(P, tw, tT, mode, y, K, ROW0)
                     eq_next = np.inf
                 else:
                     eq_next = t + wait
@@ -1152,7 +1144,7 @@ def flow(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, out, ev):
     ynew = np.empty(NS)
     ytmp = np.empty(NS)
     dtmp = np.empty((1, NS))
-    rhs(P, tw, tT, mode, y, K, 0)
+    _rhs(P, tw, tT, mode, y, K, ROW0)
     t = 0.0
     h = min(1e-3 * tau, t_stop)
     nev, nr, nsteps, status = 0, 0, 0, 2
@@ -1215,7 +1207,7 @@ def flow(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, out, ev):
             if m_old != STUCK:
                 wmin = min(wmin, 0.0)
                 dipped = True
-            rhs(P, tw, tT, mode, y, K, 0)
+            _rhs(P, tw, tT, mode, y, K, ROW0)
             h = hh
             if sec == SEC_BREAK and m_old == STUCK:
                 nr += 1

@@ -49,7 +49,7 @@ def dynamic_torque(P, o, tw, tT, speed):
     return _interp(speed, tw, tT)
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def _interp(x, xp, fp):
     """Linear interpolation in an ascending table, constant beyond its ends (as ``np.interp``)."""
     n = xp.shape[0]
@@ -68,7 +68,7 @@ def _interp(x, xp, fp):
     return fp[lo] + (fp[hi] - fp[lo]) * (x - xp[lo]) / (xp[hi] - xp[lo])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def contact_torque(P, o, tw, tT, mode, speed, held):
     """Friction torque (N·m) on a contact in ``mode``: stuck (0), it is ``held``, the torque the
     contact must hold; slipping in direction ``s = ±1``, it is ``s · T_dyn(max(s·speed, 0))``."""
@@ -78,7 +78,7 @@ def contact_torque(P, o, tw, tT, mode, speed, held):
     return s * dynamic_torque(P, o, tw, tT, max(s * speed, 0.0))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def static_torque(P, o):
     """Static friction limit (N·m): the largest torque a stuck contact holds."""
     return P[o + F_TS]

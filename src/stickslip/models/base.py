@@ -25,7 +25,10 @@ Functions (``@njit``; ``P`` the point's parameter vector, ``tw, tT`` the batch's
 ``rhs(P, tw, tT, mode, y, D, j)``
     Write ``dy/dt`` into row ``j`` of ``D``. The system is autonomous. In mode ``STUCK`` the bit
     speed is 0 and must stay 0: ``D[j, BIT_SPEED] = D[j, BIT_ANGLE] = 0``. While slipping in
-    direction ``s`` the bit's friction torque is ``s · T_dyn(|Ω|)``.
+    direction ``s`` the bit's friction torque is ``s · T_dyn(|Ω|)``. It must not allocate (the
+    integrator's inner loop is compiled without reference counting); declare it
+    ``@njit(cache=True, inline="always")``, and the small functions it calls too: the engine
+    calls it from the integrator's stages (inlined there) and through one wrapper everywhere else.
 ``stuck_torque(P, tw, tT, y) -> float``
     The torque the bit must hold to stay stuck at state ``y`` (N·m), signed: stuck while
     ``|stuck_torque| ≤ static_torque``, breaking away in its direction when it exceeds it.
@@ -66,6 +69,17 @@ the model's compiled functions, which read the size from ``P`` at run time. Such
 source file: it carries its identity in ``__kernel_source__`` (the text the engine's cache key is
 hashed from; it must change whenever the functions or the constants change). One engine is compiled
 (and cached by numba) per distinct size. :meth:`Model.engine_for` picks it for a record.
+
+Variants compiled from one source
+---------------------------------
+A model whose *compiled code* should differ with the config (e.g. a top drive that needs no
+controller states: :mod:`stickslip.models.top_drive`) writes its kernel once, in terms of module
+constants, and its ``kernel(record)`` returns
+``stickslip._kernel.build.specialise(module, tag, {"NAME": value, ...})``: a copy of the module's
+compiled part (its text up to the ``# ---…--- declaration`` line) with those constants replaced,
+imported from a generated file so that numba compiles and caches it on its own, and branches on
+the constants fold away. The drill string compiles four variants this way (speed, torque, PI and
+full top drive: 4, 4, 5 and 9 states).
 
 Everything else — the Dormand–Prince steps, locating the events, switching modes, recognising the
 steady state, the summary — is the engine's.

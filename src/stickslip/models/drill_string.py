@@ -32,12 +32,17 @@ from ..errors import ConfigError
 from ..params import DrillString, _positive, check_poisson, shear_modulus
 from . import register
 from . import top_drive as td
+from .._kernel.build import specialise
 from .base import Model, Variable
 
 # ---- states
 PHI, X, W1, W2 = 0, 1, 2, 3
 Z0 = 4  # the top drive's states (models.top_drive): Z0 = ∫(Ω_ref − Ω2) dt in PI mode
-NS = Z0 + td.NSTATES
+# ---- the top drive's compiled variant (models.top_drive): this file is the full one; kernel()
+# compiles the variant each record needs (build.specialise), overriding TD, NTDS and NS
+TD = td.V_FULL
+NTDS = td.VARIANT_STATES[TD]  # the top drive's states allocated
+NS = Z0 + NTDS
 NORM_STATES = 5  # the error norm's average runs over the paper model's five states (unchanged runs)
 BIT_ANGLE = PHI
 BIT_SPEED = W1
@@ -53,29 +58,35 @@ KERNEL_DEPENDENCIES = (td,)
 
 
 # ------------------------------------------------------------------ kernel (see models.base)
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def string_torque(P, y):
     """Torque the string transmits to the bit (N·m): ``k (φ2 − φ1) + Cs (Ω2 − Ω1)``."""
     return P[K] * y[X] + P[CS] * (y[W2] - y[W1])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def stuck_torque(P, tw, tT, y):
     """Torque a stuck bit (Ω1 = 0) must hold (N·m)."""
     return P[K] * y[X] + P[CS] * y[W2]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def static_torque(P):
     return _static(P, F0)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def drive_torque(P, y, ts):
+    """The top drive's torque (N·m), not in speed mode."""
+    return td.drive_torque(P, TD0, y, Z0, y[W2], ts, NTDS)
 
 
 @njit(cache=True, error_model="numpy")
 def top_torque(P, y):
     """Driving torque at the top (N·m): the drive's (models.top_drive), or the speed-mode reaction."""
-    if td.imposes_speed(P, TD0):
+    if TD == td.V_SPEED:
         return P[C2] * y[W2] + string_torque(P, y)
-    return td.drive_torque(P, TD0, y, Z0, y[W2], string_torque(P, y))
+    return drive_torque(P, y, string_torque(P, y))
 
 
 @njit(cache=True, error_model="numpy")
@@ -92,13 +103,13 @@ def rhs(P, tw, tT, mode, y, D, j):
         D[j, W1] = 0.0
     else:
         D[j, PHI] = y[W1]
-        D[j, W1] = (ts - P[C1] * y[W1] - bit_torque(P, tw, tT, mode, y)) / P[J1]
+        D[j, W1] = (ts - P[C1] * y[W1] - contact_torque(P, F0, tw, tT, mode, y[W1], 0.0)) / P[J1]
     D[j, X] = y[W2] - y[W1]
-    td.derivatives(P, TD0, y, Z0, y[W2], ts, D, j)
-    if td.imposes_speed(P, TD0):
+    if TD == td.V_SPEED:
         D[j, W2] = 0.0
         return
-    D[j, W2] = (td.drive_torque(P, TD0, y, Z0, y[W2], ts) - P[C2] * y[W2] - ts) / P[J2]
+    td.derivatives(P, TD0, y, Z0, y[W2], ts, D, j, NTDS)
+    D[j, W2] = (drive_torque(P, y, ts) - P[C2] * y[W2] - ts) / P[J2]
 
 
 @njit(cache=True, error_model="numpy")
@@ -118,7 +129,7 @@ def scales(P, tw, tT, w_nom, sc):
     sc[X] = sx
     sc[W1] = sw
     sc[W2] = sw
-    td.scales(P, TD0, Ts, sc, Z0)
+    td.scales(P, TD0, Ts, sc, Z0, NTDS)
     return math.sqrt(P[J1] / k)
 
 
@@ -128,7 +139,7 @@ def speed_range(P, tw, tT):
     STOR = (C1 + C2) Ω + T_dyn(Ω) on [0, |STOR| / (C1 + C2)]; a controller of static gains
     (``linear`` without an integrator) droops: its balance on [0, Ω_ref]."""
     kind = td.steady_kind(P, TD0)
-    if td.imposes_speed(P, TD0) or kind == td.STEADY_IMPOSED:
+    if TD == td.V_SPEED or kind == td.STEADY_IMPOSED:
         return td.speed(P, TD0), td.speed(P, TD0)
     if kind == td.STEADY_TORQUE:
         return 0.0, abs(P[TD0 + td.T_T]) / max(P[C1] + P[C2], 1e-300)
@@ -153,14 +164,14 @@ def fill_steady(P, tw, tT, w, y):
     y[W2] = w
     if w != 0.0:
         y[X] = (math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)), w) + P[C1] * w) / P[K]
-    if not td.imposes_speed(P, TD0):
+    if TD != td.V_SPEED:
         ts = string_torque(P, y)
-        td.fill_steady(P, TD0, y, Z0, w, ts, P[C2] * w + ts)
+        td.fill_steady(P, TD0, y, Z0, w, ts, P[C2] * w + ts, NTDS)
 
 
 @njit(cache=True, error_model="numpy")
 def impose(P, y):
-    if td.imposes_speed(P, TD0):
+    if TD == td.V_SPEED:
         y[W2] = td.speed(P, TD0)
 
 
@@ -169,10 +180,10 @@ def dynamic_states(P, idx):
     idx[0] = X
     idx[1] = W1
     n = 2
-    if not td.imposes_speed(P, TD0):
+    if TD != td.V_SPEED:
         idx[n] = W2
         n += 1
-    for i in range(td.NSTATES):
+    for i in range(NTDS):
         if td.active_state(P, TD0, i):
             idx[n] = Z0 + i
             n += 1
@@ -301,10 +312,22 @@ def pack(p: DrillString, n: int):
     P[:, CS] = p.string_damping
     P[:, C2] = p.top_damping
     P[:, J2] = p.top_inertia if p.top_mode != "speed" else 1.0
-    drive = p.drive or td.legacy(p.top_mode, p.surface_speed, p.surface_torque, p.kp, p.ki)
-    P[:, TD0:TD0 + td.NTD] = drive.block(n)
+    P[:, TD0:TD0 + td.NTD] = (p.drive or _legacy(p)).block(n)
     P[:, F0:F0 + NF], tw, tT = pack_friction(p.friction, n)
     return P, tw, tT
+
+
+def kernel(record):
+    """The kernel compiled for a record's top drive: its variant (models.top_drive), with only the
+    states it needs (see models.base)."""
+    v = (record.drive or _legacy(record)).variant
+    return specialise(sys.modules[__name__], td.VARIANT_NAMES[v],
+                      {"TD": v, "NTDS": td.VARIANT_STATES[v], "NS": Z0 + td.VARIANT_STATES[v]})
+
+
+def _legacy(p: DrillString):
+    """The top drive of a record built without a config (DrillString(top_mode=...) directly)."""
+    return td.legacy(p.top_mode, p.surface_speed, p.surface_torque, p.kp, p.ki)
 
 
 def variables(p, Y, O):
@@ -334,7 +357,7 @@ def attrs(p) -> dict:
 
 
 MODEL = register(Model(
-    name="drill_string", kernel=sys.modules[__name__], schema=SCHEMA, build=build, pack=pack,
+    name="drill_string", kernel=kernel, schema=SCHEMA, build=build, pack=pack,
     states=(Variable("bit_angle", "rad", "bit angle φ1"), Variable("twist", "rad", "twist φ2 − φ1"),
             Variable("bit_speed", "rad/s", "bit speed Ω1"), Variable("top_speed", "rad/s", "top speed Ω2"),
             Variable("speed_error_integral", "rad", "∫(Ω_ref − Ω2) dt (PI mode; controller state 1)"),

@@ -70,7 +70,7 @@ def _layout(P):
     return n, A0, A0 + n + 1, A0 + 2 * n + 1, A0 + 3 * n + 1, A0 + 4 * n + 2, A0 + 5 * n + 3
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def wall_torque(ts, td, eps, w):
     """Regularised Coulomb wall torque on a node at speed w (N·m, opposing w): rises linearly to the
     static limit ``ts`` at |w| = eps, falls linearly to the dynamic ``td`` at 2·eps, then stays."""
@@ -86,7 +86,7 @@ def wall_torque(ts, td, eps, w):
     return m if w > 0.0 else -m
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def drive_torque(P, o, w_top, e):
     """Top-drive torque (N·m) in torque or PI mode (block at offset ``o``; a shared component's
     contract: mode, damping, torque, speed, kp, ki), net of the drive's own viscous damping."""
@@ -110,12 +110,12 @@ def stuck_torque(P, tw, tT, y):
     return P[ok + n - 1] * y[n] + P[oc + n - 1] * y[2 * n]
 
 
-@njit(cache=True, inline="always", error_model="numpy")
+@njit(cache=True, error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
     return contact_torque(P, F0, tw, tT, mode, y[2 * int(P[NEL]) + 1], stuck_torque(P, tw, tT, y))
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def rhs(P, tw, tT, mode, y, D, j):
     n, oj, ok, oc, od, os_, odyn = _layout(P)
     w0 = n + 1

@@ -36,17 +36,17 @@ NP = F0 + NF
 
 
 # ------------------------------------------------------------------ kernel (see models.base)
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def string_torque(P, y):
     return P[K] * y[X] + P[CS] * (y[W2] - y[W1])
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def stuck_torque(P, tw, tT, y):
     return P[K] * y[X] + P[CS] * y[W2]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, inline="always", error_model="numpy")
 def static_torque(P):
     return _static(P, F0)
 

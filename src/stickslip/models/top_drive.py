@@ -7,20 +7,27 @@ does for friction laws). The component sees only the top speed ``w`` (rad/s), th
 the top ``ts`` (N·m, the torque the string takes from the drive) and its own block; the model does
 the top's inertia: ``J_top w' = drive_torque − C_top w − ts``.
 
-Interface (``@njit``, inline)::
+Interface (``@njit``, inline; ``m`` is the number of the component's states the model allocated,
+:data:`VARIANT_STATES` of its variant: a compile-time constant of the model's kernel)::
 
-    imposes_speed(P, o)               True in "speed" mode: the model holds w = speed(P, o), w' = 0
     speed(P, o)                       the speed set point (rad/s)
-    n_states(P, o)                    number of the component's states in use (≤ NSTATES)
     active_state(P, o, i)             True if state s + i is in use (for ``dynamic_states``)
-    drive_torque(P, o, y, s, w, ts)   the torque the motor applies (N·m), saturated and rate limited
-    derivatives(P, o, y, s, w, ts, D, j)   write the states' derivatives into D[j, s:s+NSTATES]
-    fill_steady(P, o, y, s, w, ts, td)     the states at steady rotation, the drive giving torque td
-    scales(P, o, t_scale, sc, s)      absolute scales of the states (t_scale: a torque scale)
+    drive_torque(P, o, y, s, w, ts, m)     the torque the motor applies (N·m), saturated and rate limited
+    derivatives(P, o, y, s, w, ts, D, j, m)   write the states' derivatives into D[j, s:s+m]
+    fill_steady(P, o, y, s, w, ts, td, m)  the states at steady rotation, the drive giving torque td
+    scales(P, o, t_scale, sc, s, m)   absolute scales of the states (t_scale: a torque scale)
     steady_kind(P, o)                 STEADY_IMPOSED (the controller integrates the speed error:
                                       steady speed = set point), STEADY_TORQUE ("torque": constant
                                       torque) or STEADY_GAIN (static gains, read by steady_gains)
     steady_gains(P, o) -> (ge, gt)    DC gains from speed error and from string torque to torque
+
+Variants (:func:`variant`). Most runs use a drive with no controller state at all, so a model compiles
+its kernel once per variant (:func:`stickslip._kernel.build.specialise`), with ``TD`` the variant and
+``m = VARIANT_STATES[TD]`` states allocated: ``V_SPEED`` (the speed imposed: the model holds
+``w = speed(P, o)``, ``w' = 0``; no state), ``V_TORQUE`` (a constant torque, no rate limit; no
+state), ``V_PI`` (a PI or SoftTorque without rate limit; one state, ∫e) and ``V_FULL`` (any other:
+:data:`NSTATES` states). The variant fixes only which states exist: within it, the block's entries
+still say what the drive does, so a run is the same in every variant that can hold it.
 
 Every controller is linear, ``z' = A z + B u + L (T − T_c)``, ``T_c = C z + D u``, with inputs
 ``u = (w_ref − w, ts)`` and up to :data:`NZ` states; ``T = clip(T_c, ±max_torque)`` is the
@@ -51,6 +58,7 @@ from dataclasses import dataclass
 import numpy as np
 from numba import njit
 
+from .._kernel.linalg import least_squares_small
 from ..errors import ConfigError
 from ..params import check, first_bad
 
@@ -60,6 +68,9 @@ MODE_TORQUE, MODE_SPEED, MODE_PI, MODE_SOFT, MODE_Z, MODE_LINEAR = range(6)
 MODES = {"torque": MODE_TORQUE, "speed": MODE_SPEED, "pi": MODE_PI, "soft_torque": MODE_SOFT,
          "z_torque": MODE_Z, "linear": MODE_LINEAR}
 STEADY_TORQUE, STEADY_IMPOSED, STEADY_GAIN = 0, 1, 2
+V_SPEED, V_TORQUE, V_PI, V_FULL = range(4)  # variants (see the module docstring)
+VARIANT_STATES = (0, 0, 1, NSTATES)
+VARIANT_NAMES = ("speed", "torque", "pi", "full")
 # block entries (relative to the offset)
 T_MODE, T_NZ, T_W, T_T, T_TMAX, T_RATE, T_TAU, T_LAG, T_KIND, T_GE, T_GT = range(11)
 T_A = 11
@@ -80,18 +91,8 @@ SCHEMA = {"inertia": "inertia", "mode": "choice", "torque": "torque", "speed": "
 
 # ------------------------------------------------------------------ compiled component
 @njit(cache=True, inline="always", error_model="numpy")
-def imposes_speed(P, o):
-    return int(P[o + T_MODE]) == MODE_SPEED
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def speed(P, o):
     return P[o + T_W]
-
-
-@njit(cache=True, inline="always", error_model="numpy")
-def n_states(P, o):
-    return int(P[o + T_NZ]) + (1 if P[o + T_LAG] > 0.0 else 0)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -102,13 +103,13 @@ def active_state(P, o, i):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def command(P, o, y, s, w, ts):
+def command(P, o, y, s, w, ts, m):
     """The unsaturated controller output T_c (N·m)."""
-    if int(P[o + T_MODE]) == MODE_TORQUE:
+    if m == 0 or int(P[o + T_MODE]) == MODE_TORQUE:
         return P[o + T_T]
     e = P[o + T_W] - w
     out = P[o + T_D] * e
-    for i in range(int(P[o + T_NZ])):
+    for i in range(min(int(P[o + T_NZ]), m)):
         out += P[o + T_C + i] * y[s + i]
     return out + P[o + T_D + 1] * ts
 
@@ -121,20 +122,22 @@ def saturate(P, o, t):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def drive_torque(P, o, y, s, w, ts):
-    if P[o + T_LAG] > 0.0:
+def drive_torque(P, o, y, s, w, ts, m):
+    if m > NZ and P[o + T_LAG] > 0.0:
         return y[s + NZ]
-    return saturate(P, o, command(P, o, y, s, w, ts))
+    return saturate(P, o, command(P, o, y, s, w, ts, m))
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def derivatives(P, o, y, s, w, ts, D, j):
-    nz = int(P[o + T_NZ])
-    for i in range(NSTATES):
+def derivatives(P, o, y, s, w, ts, D, j, m):
+    if m == 0:
+        return
+    nz = min(int(P[o + T_NZ]), m)
+    for i in range(m):
         D[j, s + i] = 0.0
     if int(P[o + T_MODE]) == MODE_SPEED:
         return
-    tc = command(P, o, y, s, w, ts)
+    tc = command(P, o, y, s, w, ts, m)
     tsat = saturate(P, o, tc)
     e = P[o + T_W] - w
     for i in range(nz):
@@ -143,19 +146,19 @@ def derivatives(P, o, y, s, w, ts, D, j):
             acc += P[o + T_A + i * NZ + k] * y[s + k]
         acc += P[o + T_B + 2 * i] * e + P[o + T_B + 2 * i + 1] * ts
         D[j, s + i] = acc + P[o + T_L + i] * (tsat - tc)
-    if P[o + T_LAG] > 0.0:
+    if m > NZ and P[o + T_LAG] > 0.0:
         r = P[o + T_RATE]
         D[j, s + NZ] = min(max((tsat - y[s + NZ]) / P[o + T_TAU], -r), r)
 
 
 @njit(cache=True, error_model="numpy")
-def fill_steady(P, o, y, s, w, ts, td):
+def fill_steady(P, o, y, s, w, ts, td, m):
     """States at steady rotation (speed w, string torque ts) where the drive delivers torque td:
     the least-squares solution of ``A z = −B u``, ``C z = td − D u`` (exact when it exists)."""
-    nz = int(P[o + T_NZ])
-    for i in range(NSTATES):
+    nz = min(int(P[o + T_NZ]), m)
+    for i in range(m):
         y[s + i] = 0.0
-    if P[o + T_LAG] > 0.0:
+    if m > NZ and P[o + T_LAG] > 0.0:
         y[s + NZ] = td
     if nz == 0:
         return
@@ -172,21 +175,21 @@ def fill_steady(P, o, y, s, w, ts, td):
         b[i] = -(P[o + T_B + 2 * i] * e + P[o + T_B + 2 * i + 1] * ts)
         M[nz, i] = P[o + T_C + i]
     b[nz] = rest
-    z = np.linalg.lstsq(M, b)[0]
+    z = least_squares_small(M, b)
     for i in range(nz):
         y[s + i] = z[i]
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def scales(P, o, t_scale, sc, s):
+def scales(P, o, t_scale, sc, s, m):
     """State scales: a controller state z_i weighs C_i z_i in the torque (scale t_scale/|C_i|)."""
-    for i in range(NSTATES):
+    for i in range(m):
         sc[s + i] = 1.0
     if t_scale > 0.0:
-        for i in range(int(P[o + T_NZ])):
+        for i in range(min(int(P[o + T_NZ]), m)):
             c = abs(P[o + T_C + i])
             sc[s + i] = t_scale / c if c > 0.0 else t_scale
-        if P[o + T_LAG] > 0.0:
+        if m > NZ and P[o + T_LAG] > 0.0:
             sc[s + NZ] = t_scale
 
 
@@ -252,6 +255,19 @@ class TopDrive:
         for i, v in self.entries.items():
             B[:, i] = v
         return B
+
+    @property
+    def variant(self) -> int:
+        """The compiled variant that holds this drive (module docstring): the fewest states."""
+        if self.mode == "speed":
+            return V_SPEED
+        if np.any(np.asarray(self.entries.get(T_LAG, 0.0)) > 0.0):
+            return V_FULL
+        if self.mode == "torque":
+            return V_TORQUE
+        if self.mode in ("pi", "soft_torque"):
+            return V_PI
+        return V_FULL
 
 
 def _canonical(num, den, key):
