@@ -196,7 +196,7 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
         coords["branch"] = ("branch", np.array(branches), {"long_name": "continuation direction of the swept key"})
     ds = xr.Dataset(data, coords=coords)
     if initial == "both":
-        ds["bistable"] = (dims, bistable_mask(ds).values,
+        ds["bistable"] = (dims, bistable_mask(ds),
                           {"long_name": "up and down branches differ (coexisting steady states)"})
     status = ds["status"].values
     ds.attrs.update({
@@ -231,12 +231,20 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
 def bistable_mask(ds, rtol=0.01):
     """Where the up and down branches differ: other regimes, or peak bit speeds more than ``rtol``
     (of the mean speed) apart. Only where both branches converged (a point still on its way is not
-    evidence of a second state)."""
-    up, dn = ds.sel(branch="up"), ds.sel(branch="down")
-    ok = (up["status"] == "converged") & (dn["status"] == "converged")
-    scale = np.maximum(abs(up["bit_speed_mean"]), abs(dn["bit_speed_mean"]))
-    differ = (up["regime"] != dn["regime"]) | (abs(up["bit_speed_max"] - dn["bit_speed_max"]) > rtol * scale)
-    return (ok & differ).drop_vars("branch", errors="ignore")
+    evidence of a second state). A boolean array over the grid (numpy: xarray's alignment costs
+    more than the sweep of a small grid)."""
+    i, j = list(ds["branch"].values).index("up"), list(ds["branch"].values).index("down")
+    axis = ds["status"].dims.index("branch")
+
+    def pair(name):
+        v = ds[name].values
+        return np.take(v, i, axis=axis), np.take(v, j, axis=axis)
+
+    (su, sd), (gu, gd), (mu, md), (pu, pd) = (pair(k) for k in ("status", "regime", "bit_speed_mean", "bit_speed_max"))
+    ok = (su == "converged") & (sd == "converged")
+    with np.errstate(invalid="ignore"):
+        differ = (gu != gd) | (np.abs(pu - pd) > rtol * np.maximum(np.abs(mu), np.abs(md)))
+    return ok & differ
 
 
 def bifurcation(config, key, values, initial="rest", *, block_size=None, max_time=None, output=None, store=None,

@@ -218,7 +218,7 @@ def summarize(R, errors, ns) -> dict:
 #: chains advanced together in one continuation block (parallel inside the block)
 CHAIN_GROUP = 32
 #: default number of points per block
-BLOCK_SIZE = 256
+BLOCK_SIZE = 512
 
 
 def plan_blocks(n_points, chains=None, block_size=BLOCK_SIZE):

@@ -9,6 +9,7 @@ This keeps numba's parallel compiler (slow to compile) out of the engine.
 from __future__ import annotations
 
 import os
+import threading
 from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
@@ -41,16 +42,31 @@ def run_chunked(kernel, inputs, out, *, shared=(), chunk=CHUNK):
     cuts = [(a, min(a + chunk, n)) for a in range(0, n, chunk)]
 
     def task(ab):
+        # every array a chunk's kernel sees is its own copy: numba reference-counts arrays with
+        # atomic operations on the array's base, and a base shared by the threads would be
+        # contended on every count (the copies are a few kB)
         a, b = ab
-        o = np.ascontiguousarray(out[a:b])
-        kernel(*(x[a:b] for x in before), *shared, *(x[a:b] for x in after), o)
+        o = out[a:b].copy()
+        kernel(*(x[a:b].copy() for x in before), *(x.copy() for x in shared), *(x[a:b].copy() for x in after), o)
         out[a:b] = o
 
-    workers = min(n_threads(), len(cuts))
-    if workers <= 1:
+    if min(n_threads(), len(cuts)) <= 1:
         for ab in cuts:
             task(ab)
         return out
-    with ThreadPoolExecutor(max_workers=workers) as pool:
-        list(pool.map(task, cuts))
+    list(_pool().map(task, cuts))
     return out
+
+
+_POOL: list = []  # [(threads, executor)]: one pool per process, started once (a thread start costs ~1 ms)
+_POOL_LOCK = threading.Lock()
+
+
+def _pool() -> ThreadPoolExecutor:
+    n = n_threads()
+    with _POOL_LOCK:
+        if not _POOL or _POOL[0][0] != n:
+            if _POOL:
+                _POOL.pop()[1].shutdown(wait=False)
+            _POOL.append((n, ThreadPoolExecutor(max_workers=n, thread_name_prefix="stickslip")))
+        return _POOL[0][1]
