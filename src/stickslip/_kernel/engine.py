@@ -818,6 +818,9 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
     eq_next = 0.0  # next time to look for a nearby stable equilibrium (stop mode)
     stuck_next = 0.0  # next time to try to prove the bit stuck for good
     stuck_wait = tau
+    stick_t0 = 0.0  # start of the current stick phase, and the longest one finished so far: a stick
+    stick_max = 0.0  # phase that outlasts every earlier one is tried at once (the bit may be stuck
+    phase_tried = False  # for good after a decaying stick-slip), whatever the wait has grown to
     ystar = np.empty(NS)
     graze = False
 
@@ -962,6 +965,10 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
             new = _new_mode(P, tw, tT, mode, y, Ts, dtmp)
             if mode == STUCK and new != STUCK:
                 nbreak += 1
+                stick_max = max(stick_max, t - stick_t0)
+            elif mode != STUCK and new == STUCK:
+                stick_t0 = t
+                phase_tried = False
             mode = new
             _rhs(P, tw, tT, mode, y, K, ROW0)
             stat_since = -1.0
@@ -981,7 +988,9 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
             h = hh * min(10.0, max(0.2, 0.9 * err ** -0.2))
 
         # ---- stuck for good, proven on the (linear) stuck dynamics
-        if mode == STUCK and t >= stuck_next and not converged:
+        long_phase = not phase_tried and t - stick_t0 > 1.5 * stick_max + tau
+        if mode == STUCK and (t >= stuck_next or long_phase) and not converged:
+            phase_tried = True
             proof = stuck_for_good(P, tw, tT, y, sc, tau)
             if proof > 0:
                 _set_steady(res, 0.0, t, RG_STUCK)
