@@ -142,6 +142,26 @@ def _mark_end(br, tol=1e-4):
         br.special.append(("end", z, rec))
 
 
+def _specials(prob, br, ds, new, skip):
+    """The special points whose test functions change sign between the last point and ``new``,
+    located: ``[(name, point)]``. A fold is placed at the extreme parameter value (robust where the
+    branch has a corner); a sign change of the tangent's parameter component at the branch's first
+    point is its start's orientation (e.g. off a Hopf point, where the branch starts vertically),
+    not a fold."""
+    za, ta, _, qa = br.points[-1]
+    out = []
+    for name in qa:
+        if name in skip or not _crossed(qa, new[3], name):
+            continue
+        found = locate(prob, za, ta, qa[name], ds, new[3][name], lambda p, n=name: p[3][n])
+        if name == "fold":
+            found = max((found, new, br.points[-1]), key=lambda c: np.sign(ta[-1]) * c[0][-1])
+            if len(br.points) == 1 and abs(found[0][-1] - za[-1]) <= 10.0 * LOCATE_TOL:
+                continue
+        out.append((name, found))
+    return out
+
+
 def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, bounds=(0.0, 1.0),
            ends=("grazing",), skip=()):
     """Follow a branch from the point ``z0`` (on it) along ``t0``; stop at a bound of the scaled
@@ -167,17 +187,12 @@ def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, b
         if near and ds > APPROACH:  # approach a (nonsmooth) end in steps of half the distance left
             ds = max(min(0.5 * ds, 0.5 * _distance_left(br, near[0])), 0.5 * APPROACH)
             continue
-        for name in qa:
-            if name not in skip and _crossed(qa, qb, name):
-                found = locate(prob, za, ta, qa[name], ds, qb[name], lambda p, n=name: p[3][n])
-                if name == "fold":  # the extreme parameter value (robust where the branch has a corner)
-                    cands = (found, (z, tb, rb, qb), br.points[-1])
-                    found = max(cands, key=lambda c: np.sign(ta[-1]) * c[0][-1])
-                br.special.append((name, found[0], found[2]))
-                if name in ends:
-                    br.points.append(found)
-                    br.end = name
-                    return br
+        for name, found in _specials(prob, br, ds, (z, tb, rb, qb), skip):
+            br.special.append((name, found[0], found[2]))
+            if name in ends:
+                br.points.append(found)
+                br.end = name
+                return br
         if not lo <= z[-1] <= hi:
             edge = hi if z[-1] > hi else lo
             br.points.append(locate(prob, za, ta, za[-1] - edge, ds, z[-1] - edge, lambda p: p[0][-1] - edge))
