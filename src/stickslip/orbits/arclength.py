@@ -163,9 +163,10 @@ def _specials(prob, br, ds, new, skip):
 
 
 def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, bounds=(0.0, 1.0),
-           ends=("grazing",), skip=()):
+           ends=("grazing",), skip=(), until=None):
     """Follow a branch from the point ``z0`` (on it) along ``t0``; stop at a bound of the scaled
-    parameter, at a special point named in ``ends``, or when the corrector fails at ``ds_min``."""
+    parameter, at a special point named in ``ends``, when the corrector fails at ``ds_min``, or
+    (``end = "until"``) at the first point whose record satisfies ``until(rec)``."""
     t, rec, tests = _evaluate(prob, z0, prob.jac(z0), t0)
     br = Branch(prob, [(z0, t, rec, tests)])
     lo, hi = bounds
@@ -199,6 +200,9 @@ def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, b
             br.end = "bound"
             return br
         br.points.append((z, tb, rb, qb))
+        if until is not None and until(rb):
+            br.end = "until"
+            return br
         ds = min(ds * (1.5 if it <= 3 else 1.2 if it <= 6 else 1.0 if it <= 8 else 0.5), ds_max)
     br.end = "max points"
     return br

@@ -13,12 +13,14 @@ import numpy as np
 from ..errors import ConfigError
 from . import _flow
 from .arclength import NoConvergence, corrector, follow, tangent
+from .multiple import from_single
 from .problems import EquilibriumProblem, Family, OrbitProblem
 from .shooting import _returns, _simulated_guess
 
 __all__ = ["continuation", "branches"]
 
 HOPF_AMPLITUDE = 1e-3  # of the state scales: the first orbit off a Hopf point
+MULTIPLE_SHOOTING_ABOVE = 20.0  # largest |multiplier| beyond which slip orbits are shot in segments
 
 
 def _equilibrium_branch(fam, sgn):
@@ -59,7 +61,23 @@ def _hopf_start(fam, z, mode):
 
 
 def _orbit_branch(fam, prob, z0, t0):
-    return [follow(prob, z0, t0, bounds=_bounds(fam))]
+    """One orbit branch. A slip orbit is followed by single shooting until its largest multiplier
+    exceeds ``MULTIPLE_SHOOTING_ABOVE``, then by multiple shooting (:mod:`.multiple`): single
+    shooting amplifies the integrator's error by the multiplier, and stalls before the grazing."""
+    until = (lambda rec: rec["multiplier"] > MULTIPLE_SHOOTING_ABOVE) if prob.slip else None
+    br = follow(prob, z0, t0, bounds=_bounds(fam), until=until)
+    if br.end == "until":
+        z, t, _, _ = br.points[-1]
+        try:
+            ms, zm, tm = from_single(prob, z, t)
+            rest = follow(ms, zm, tm, bounds=_bounds(fam))
+        except (NoConvergence, _flow.ReturnFailed, np.linalg.LinAlgError):
+            br.end = "corrector failed"
+        else:
+            br.points += rest.points[1:]
+            br.special += rest.special
+            br.end = rest.end
+    return [br]
 
 
 def _simulated_branches(fam, known):
@@ -92,7 +110,7 @@ def _on_branches(fam, brs, y, p, tol=1e-5):
         if br.problem.kind != "periodic":
             continue
         for zb, *_ in br.points:
-            if abs(zb[-1] - z[-1]) < tol and np.max(np.abs(zb[:-1] - z[:-1])) < 1e-3:
+            if abs(zb[-1] - z[-1]) < tol and np.max(np.abs(zb[:len(z) - 1] - z[:-1])) < 1e-3:  # (x_0 first)
                 return True
     return False
 
