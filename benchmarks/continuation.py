@@ -41,7 +41,7 @@ def main(argv=None):
     return ds
 
 
-def window_map(cfg, path, wobs="60kN:140kN:5"):
+def window_map(cfg, path, wobs="60kN:160kN:6"):
     """The brute-force RPM x WOB map (both sweep directions) with the Hopf and stick-slip-end
     curves from one continuation per WOB row."""
     import matplotlib
@@ -59,10 +59,19 @@ def window_map(cfg, path, wobs="60kN:140kN:5"):
                           win.slip_orbit_grazing.values):
         print(f"  WOB {w / 1e3:5.0f} kN: Hopf {a * 30 / math.pi:.6f} rpm, stick-slip ends {b * 30 / math.pi:.6f} rpm, "
               f"slip orbit grazes {g * 30 / math.pi:.6f} rpm")
-    m = ss.stick_slip_map(cfg, x=("top_drive.speed", "20rpm:250rpm:47"), y=("bit.wob", "55kN:145kN:10"),
+    from stickslip.orbits.curves import window_curves
+    from stickslip.plotting.orbits import overlay_curves
+
+    t0 = time.perf_counter()
+    lo, hi = wobs.split(":")[:2]
+    curves = window_curves(cfg, "top_drive.speed", "20 rpm", "250 rpm", ("bit.wob", lo, hi))
+    print(f"two-parameter continuation {lo}-{hi}: {time.perf_counter() - t0:.1f} s, "
+          + ", ".join(f"{k} {int((curves.curve.values == k).sum())} points" for k in ("hopf", "grazing")))
+    m = ss.stick_slip_map(cfg, x=("top_drive.speed", "20rpm:250rpm:47"), y=("bit.wob", "55kN:165kN:12"),
                           initial="both", progress=False)
     fig = plot_map(m, legend=False, title="RPM x WOB: brute force (up sweep colours, bistable hatched) and exact ends")
     ax = fig.axes[0]
+    overlay_curves(ax, curves)
     overlay_window(ax, win)
     ax.legend(fontsize=8, loc="upper left", framealpha=0.9)
     save_figure(fig, path)

@@ -130,3 +130,34 @@ def test_slip_branch_reaches_its_grazing_at_high_wob(wob, rpm):
     assert len(br.points[-1][0]) > len(z0)  # finished by multiple shooting
     ref = backward_grazing(cfg, fam.p(br.points[-3][0]), fam.p(br.points[-2][0]))
     assert fam.p(br.special[0][1]) == pytest.approx(ref, rel=1e-9)
+
+
+# ---------------------------------------------------------------- two-parameter continuation
+def _critical_speed(cfg):
+    p = cfg.params
+    f = p.friction
+    return math.log(f.wob * f.radius * (f.static_coefficient - f.dynamic_coefficient) * f.decay
+                    / (p.bit_damping + p.string_damping)) / f.decay
+
+
+def test_hopf_and_grazing_curves_in_rpm_and_wob():
+    """The window's ends followed in (RPM, WOB) from 100 to 140 kN: the Hopf curve against the
+    closed form at every point, the grazing curve against the backward-time orbit's grazing."""
+    from stickslip.orbits.curves import window_curves
+
+    cfg = ss.load_config(FULL)
+    ds = window_curves(cfg, "top_drive.speed", "40 rpm", "200 rpm", ("bit.wob", "100 kN", "140 kN"))
+    assert ds["top_drive.speed"].attrs["units"] == "rad/s" and ds["bit.wob"].attrs["units"] == "N"
+    for kind in ("hopf", "grazing"):
+        sel = ds.curve.values == kind
+        wob = ds["bit.wob"].values[sel]
+        assert sel.sum() >= 4 and wob[0] == pytest.approx(100e3) and wob[-1] == pytest.approx(140e3)
+        assert np.all(np.diff(wob) > 0)
+    hopf = ds.isel(point=np.flatnonzero(ds.curve.values == "hopf"))
+    for w, wob in zip(hopf["top_drive.speed"].values, hopf["bit.wob"].values):
+        assert w == pytest.approx(_critical_speed(cfg.replace({"bit.wob": wob})), rel=1e-6)
+    graz = ds.isel(point=np.flatnonzero(ds.curve.values == "grazing"))
+    for i in (1, graz.sizes["point"] // 2):
+        w, wob = graz["top_drive.speed"].values[i], graz["bit.wob"].values[i]
+        ref = backward_grazing(cfg.replace({"bit.wob": wob}), 0.999 * w, 0.998 * w)
+        assert w == pytest.approx(ref, rel=1e-9)

@@ -76,7 +76,7 @@ def _orbit_branch(fam, prob, z0, t0):
         else:
             br.points += rest.points[1:]
             br.special += rest.special
-            br.end = rest.end
+            br.end, br.problem = rest.end, ms  # (points from here on are multiple-shooting ones)
     return [br]
 
 

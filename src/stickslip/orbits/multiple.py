@@ -127,6 +127,18 @@ class MultipleShootingProblem:
         J[:, -1] = (self.F(zp) - self.F(zm)) / (2.0 * self.step)
         return J
 
+    def summaries(self, z):
+        """The engine's flow summaries of the segments at ``z``."""
+        pt, ys, T = self.unpack(z)
+        return [segment(pt, y, self.mode, T / self.N, False)[1] for y in ys]
+
+    def least_speed(self, z):
+        """The least bit speed over the orbit, in units of its scale (zero at a grazing): over one
+        flow of a period from ``x_0`` (smooth in ``z``, where the least of the segments' minima is not
+        once the minimum crosses a segment's end)."""
+        pt, ys, T = self.unpack(z)
+        return float(segment(pt, ys[0], self.mode, T, False)[1][pt.eng.FL_MIN]) / self.fam.sc[self._b]
+
     def _phase_gradient(self, pt, y):
         fam, g = self.fam, np.empty(self.n)
         for c in range(self.n):
@@ -144,7 +156,7 @@ class MultipleShootingProblem:
             M = J[i * n:(i + 1) * n, i * n:(i + 1) * n] * self.w[i] @ M
         pt, ys, T = self.unpack(z)
         mu = multipliers_of(M, pt.rhs(ys[0], self.mode)[fam.idx] / fam.sc)
-        outs = [segment(pt, y, self.mode, T / N, False)[1] for y in ys]
+        outs = self.summaries(z)
         e = pt.eng
         wmin = min(float(o[e.FL_MIN]) for o in outs)
         big = float(np.max(np.abs(mu))) if len(mu) else 0.0

@@ -112,3 +112,17 @@ def overlay_window(ax, win, x_factor=RPM, y_factor=1e-3):
     ax.plot(win.stick_slip_end.values * x_factor, yv, "-D", color="C1", ms=4, lw=1.6,
             label="end of stick-slip (fold)")
     return ax
+
+
+def overlay_curves(ax, curves, x_factor=RPM, y_factor=1e-3):
+    """Draw a :func:`~stickslip.orbits.curves.window_curves` result (two-parameter continuation of
+    the Hopf and grazing points) on a map's axes, as lines."""
+    key, ykey = curves.attrs["parameter"], curves.attrs["y"]
+    style = {"hopf": ("C2", "Hopf curve (two-parameter continuation)"),
+             "grazing": ("C3", "grazing curve: stick-slip exists to the left")}
+    for kind, (color, label) in style.items():
+        sel = curves.curve.values == kind
+        if sel.any():
+            ax.plot(curves[key].values[sel] * x_factor, curves[ykey].values[sel] * y_factor, "-", color=color,
+                    lw=2.2, alpha=0.8, label=label)
+    return ax
