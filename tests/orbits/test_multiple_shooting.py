@@ -155,7 +155,7 @@ def test_hopf_and_grazing_curves_in_rpm_and_wob():
         assert np.all(np.diff(wob) > 0)
     hopf = ds.isel(point=np.flatnonzero(ds.curve.values == "hopf"))
     for w, wob in zip(hopf["top_drive.speed"].values, hopf["bit.wob"].values):
-        assert w == pytest.approx(_critical_speed(cfg.replace({"bit.wob": wob})), rel=1e-6)
+        assert w == pytest.approx(_critical_speed(cfg.replace({"bit.wob": wob})), rel=1e-8)
     graz = ds.isel(point=np.flatnonzero(ds.curve.values == "grazing"))
     for i in (1, graz.sizes["point"] // 2):
         w, wob = graz["top_drive.speed"].values[i], graz["bit.wob"].values[i]
