@@ -3,7 +3,8 @@
 Branches: the equilibrium (steady rotation) from ``start``, with its eigenvalues; periodic orbits
 from each Hopf point (a small orbit along the critical eigenvector) and from the orbits the
 config's own runs settle on at ``start`` and ``stop``. A slip-orbit branch ends where it grazes
-(touches zero bit speed); a stick-slip branch where its period-one orbit ends (a fold). Special points: Hopf, fold (of either branch kind), grazing, period doubling.
+(touches zero bit speed; past a multiplier of 20 a slip orbit is shot in segments:
+:mod:`.multiple`); a stick-slip branch where its period-one orbit ends (a fold). Special points: Hopf, fold (of either branch kind), grazing, period doubling.
 """
 
 from __future__ import annotations

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import numpy as np
 
-__all__ = ["MultipleShootingProblem", "segments_of", "multipliers_of", "SEGMENTS"]
+__all__ = ["MultipleShootingProblem", "from_single", "segment", "segments_of", "multipliers_of", "SEGMENTS"]
 
 #: segments per period
 SEGMENTS = 12
