@@ -18,10 +18,6 @@ from .params import check, first_bad
 __all__ = ["model_of", "engine_of", "pack", "run_settings", "equilibrium", "sliding_torque", "REGIMES",
            "STATUSES"]
 
-#: the steady-state tests (a cycle repeating, an amplitude or a derivative being "zero") use
-#: max(steady_tolerance, RESOLVED·rtol): an integration to rtol cannot resolve a repeat more finely,
-#: and its noise would otherwise pass for an oscillation (or hide a repeat)
-RESOLVED = 10.0
 #: the default step budget of a run
 MAX_STEPS = 20_000_000
 
@@ -77,7 +73,7 @@ def run_settings(cfg, *, stop: bool, n=None, initial=None):
             "stable": L.INIT_STABLE}[initial or cfg.get("simulation.initial")]
     G = np.zeros((1 if n is None else n, L.NG))
     G[:, L.G_RTOL] = r
-    G[:, L.G_SSTOL] = np.maximum(s, RESOLVED * r)
+    G[:, L.G_SSTOL] = s
     G[:, L.G_STOP] = 1.0 if stop else 0.0
     G[:, L.G_MAXSTEPS] = MAX_STEPS
     G[:, L.G_TEND] = d if t_max is None else t_max

@@ -71,3 +71,36 @@ def test_damped_torque_mode_still_converges(full_scale_path):
     cfg = ss.load_config(full_scale_path).replace({"top_drive.mode": "torque", "top_drive.torque": "40 kN*m"})
     ds = ss.simulate(cfg)
     assert ds.attrs["status"] == "converged" and ds.attrs["steady_regime"] == "steady"
+
+
+@pytest.mark.parametrize("rtol", [1e-6, 1e-5])
+def test_loose_rtol_steady_rotation_is_steady_in_runs_and_sweeps(rtol):
+    """At rtol 1e-6 or 1e-5 the integration's own noise exceeds the default steady tolerance
+    (1e-6): an amplitude below 10·rtol is noise, not an oscillation, in runs and sweeps alike. (At
+    these tolerances this point leaves its fragile stick-slip cycle for steady rotation near 50-100 s;
+    at rtol 1e-8 it stays on it, as the DOP853 reference does.)"""
+    cfg = ss.load_config(NAVARRO_LOPEZ).replace({"bit.wob": 51666.666666666664, "top_drive.torque": 6025.641025641025,
+                                                 "simulation.rtol": rtol})
+    ds = ss.simulate(cfg)
+    swept = run_points(cfg, [{}])
+    assert ds.attrs["status"] == "converged" == swept["status"][0]
+    assert ds.attrs["steady_regime"] == swept["regime"][0] == "steady"
+    assert ds.attrs["steady_bit_speed_max"] == pytest.approx(swept["bit_speed_max"][0], rel=1e-9)
+    t, w = ds.time.values, ds.bit_speed.values  # what is left decays, or is within the noise
+    late, early = np.ptp(w[t > 280.0]), np.ptp(w[(t > 260.0) & (t <= 280.0)])
+    assert late < 0.9 * early or late <= 10 * rtol * abs(w[-1])
+
+
+def test_decaying_stick_slip_is_proven_stuck_within_the_run():
+    """A stick-slip that decays into a stick for good before 250 s (the DOP853 reference stays stuck
+    from there to 300 s): the stick phase that outlasts every earlier one is tried at once, so the
+    proof comes within the run, not after the step-doubled wait of the earlier attempts (~190 s)."""
+    from reference import reference_run
+
+    cfg = ss.load_config(NAVARRO_LOPEZ).replace({"bit.wob": 57333.33333333333, "top_drive.torque": 5974.358974358975})
+    ref = reference_run(cfg, 300.0, t_eval=np.arange(150.0, 300.0, 0.01))
+    stuck_from = ref.time[np.flatnonzero(np.abs(ref.bit_speed) > 0)[-1] + 1]
+    assert stuck_from < 270.0 and np.all(ref.bit_speed[ref.time >= stuck_from] == 0.0)
+    swept = run_points(cfg, [{}])
+    assert swept["status"][0] == "converged" and swept["regime"][0] == "stuck"
+    assert stuck_from <= swept["time_to_steady"][0] < 300.0

@@ -91,6 +91,7 @@ EV_BREAK = np.int64(1)  # stuck: |torque to hold| − T_static reaches zero
 EV_ACCEL = np.int64(2)  # slip: dΩ1/dt changes sign (extremum of the bit speed)
 ROW0, ROW1, ROW6 = np.int64(0), np.int64(1), np.int64(6)  # rows of the stage array K, or of a derivative array
 NR = NRH + NS  # summary vector: header and final state
+RESOLVED = 10.0  # an amplitude below RESOLVED·rtol (of its scale) is the integration's noise
 NSCAN = 512  # grid of the scan for the fastest steady speed
 
 
@@ -513,14 +514,15 @@ def _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, cycles, res):
 
 
 @njit(cache=True, error_model="numpy")
-def _classify_cycle(P, tw, tT, mode, ysec, sc, tau, sstol, res):
+def _classify_cycle(P, tw, tT, mode, ysec, sc, tau, sstol, rtol, res):
     """The one classification of a recognised cycle (single runs and sweeps alike).
 
-    A slip cycle whose amplitude is within ``sstol`` of the speed scale is no cycle: it is the
-    equilibrium it circles, steady if that equilibrium is stable (the bit speed is then its exact
+    A slip cycle whose amplitude is within ``max(sstol, RESOLVED·rtol)`` of the speed scale is no
+    cycle: it is the equilibrium it circles (an integration to rtol cannot tell a smaller amplitude
+    from its own noise), steady if that equilibrium is stable (the bit speed is then its exact
     value), unknown otherwise. Returns False if the cycle is not accepted as a steady state.
     """
-    if res[R_REGIME] != RG_OSCILLATING or res[R_MAX] - res[R_MIN] > sstol * sc[BIT_SPEED]:
+    if res[R_REGIME] != RG_OSCILLATING or res[R_MAX] - res[R_MIN] > max(sstol, RESOLVED * rtol) * sc[BIT_SPEED]:
         return True
     ok, stable, yeq = steady_equilibrium(P, tw, tT, mode, ysec, sc, tau)
     if ok and stable:
@@ -901,7 +903,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                         m = _repeat_lag(sec_y, nsec, sc, sstol, nsec - 1 - sec_base)
                         if m > 0:
                             _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, ONE, res)
-                            if _classify_cycle(P, tw, tT, mode, ytmp, sc, tau, sstol, res):
+                            if _classify_cycle(P, tw, tT, mode, ytmp, sc, tau, sstol, rtol, res):
                                 converged = True
                                 status = ST_CONVERGED
                         if converged and stop:

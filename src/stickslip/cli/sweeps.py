@@ -36,7 +36,7 @@ def _common(p):
     p.add_argument("--scheduler", metavar="ADDRESS", help="run on a dask.distributed scheduler (default: local cores)")
     p.add_argument("--max-time", metavar="TIME", help="longest simulated time per point, e.g. '600 s' "
                    "(default: simulation.max_time or duration)")
-    p.add_argument("--block-size", type=int, metavar="N", help="points per checkpointed block / dask task (default 512)")
+    p.add_argument("--block-size", type=int, metavar="N", help="points per checkpointed block / dask task (default 256; 512 with continuation)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
     g = p.add_mutually_exclusive_group()
     g.add_argument("--progress", dest="progress", action="store_true", default=None, help="always show a progress bar")

@@ -18,7 +18,7 @@ import numpy as np
 from ..config import load_config
 from ..errors import ConfigError
 from .execute import assemble, execute_blocks
-from .runner import BLOCK_SIZE, plan_blocks
+from .runner import BLOCK_SIZE, CHAIN_BLOCK_SIZE, plan_blocks
 from .values import key_units, sweep_values
 
 __all__ = ["INITIALS", "VARIABLES", "bifurcation", "grid_sweep"]
@@ -139,7 +139,9 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
 
     check_size(ntot, " x ".join(a[0] for a in axes),
                "sweep fewer values (a coarser START:STOP:NUM), or split the range into several sweeps")
-    block_size = BLOCK_SIZE if block_size is None else int(block_size)
+    if block_size is None:
+        block_size = BLOCK_SIZE if initial == "rest" else CHAIN_BLOCK_SIZE
+    block_size = int(block_size)
     if block_size < 1:
         raise ConfigError("--block-size", f"must be a positive integer, got {block_size}")
 

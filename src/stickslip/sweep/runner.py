@@ -218,7 +218,10 @@ def summarize(R, errors, ns) -> dict:
 #: chains advanced together in one continuation block (parallel inside the block)
 CHAIN_GROUP = 32
 #: default number of points per block
-BLOCK_SIZE = 512
+BLOCK_SIZE = 256
+#: ... of a continuation sweep: its chains advance side by side on the threads, and a longer stretch
+#: per block keeps them balanced (an up and a down branch cost differently along the sweep)
+CHAIN_BLOCK_SIZE = 512
 
 
 def plan_blocks(n_points, chains=None, block_size=BLOCK_SIZE):
