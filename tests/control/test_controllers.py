@@ -140,6 +140,33 @@ def test_linear_mode_realises_a_pi_exactly():
     np.testing.assert_allclose(lin.bit_speed.values, pi.bit_speed.values, rtol=0, atol=1e-9)
 
 
+def test_linear_mode_has_the_pi_anti_windup_when_saturated():
+    """A saturated linear controller winds up unless its states are tracked back: with L = B/d_e its
+    realisation of a PI is the "pi" mode, anti-windup included (the drive is held at max_torque for
+    seconds during the spin-up, so without it the two runs would part)."""
+    base = ss.load_config(FULL).replace({"top_drive.speed": "100 rpm", "top_drive.mode": "pi", "top_drive.kp": 2000.0,
+                                         "top_drive.ki": 1000.0, "top_drive.max_torque": "18 kN*m",
+                                         "simulation.duration": 120.0})
+    pi = ss.simulate(base)
+    lin = ss.simulate(base.replace({"top_drive.mode": "linear", "top_drive.speed_numerator": [2000.0, 1000.0],
+                                    "top_drive.speed_denominator": [1.0, 0.0]}))
+    held = np.abs(pi.surface_torque.values) >= 18e3 * (1 - 1e-12)
+    assert held.sum() * 0.01 > 1.0  # more than a second at the limit
+    np.testing.assert_allclose(lin.bit_speed.values, pi.bit_speed.values, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(lin.surface_torque.values, pi.surface_torque.values, rtol=0, atol=1e-6)
+
+
+def test_linear_anti_windup_only_for_a_minimum_phase_feedthrough():
+    from stickslip.models.top_drive import _anti_windup, _canonical
+
+    A, C, d = _canonical([2000.0, 1000.0], [1.0, 0.0], "speed")  # a PI: zero at −0.5
+    assert _anti_windup(A, C, d) == pytest.approx([1 / 2000.0])
+    A, C, d = _canonical([2000.0, -1000.0], [1.0, 0.0], "speed")  # zero at +0.5: none
+    assert list(_anti_windup(A, C, d)) == [0.0]
+    A, C, d = _canonical([1000.0], [1.0, 0.0], "speed")  # strictly proper (d = 0): none
+    assert list(_anti_windup(A, C, d)) == [0.0]
+
+
 # ------------------------------------------------------------------ saturation and rate limit
 @pytest.mark.parametrize("changes, fraction, proven", [
     ({"top_drive.mode": "pi"}, 0.75, True), ({"top_drive.mode": "soft_torque"}, 0.75, True),

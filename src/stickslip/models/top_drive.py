@@ -41,8 +41,10 @@ saturated command, and ``L`` the anti-windup (back-calculation) gain, 0 unless s
   high-passed string torque, ``e_m = w_ref − w − (ts − ts_lp)/ζ``, ``ts_lp' = (ts − ts_lp)/τ_f``:
   with a stiff loop the top behaves as the impedance ``ζ (1 + 1/(s τ_f))``, i.e. kp_eff = ζ;
 * ``linear``: user transfer functions ``T_c = N_e(s)/D_e(s) · e + N_t(s)/D_t(s) · ts``
-  (coefficients in descending powers of s, SI), realised in controllable canonical form; no
-  anti-windup.
+  (coefficients in descending powers of s, SI), realised in controllable canonical form;
+  back-calculation anti-windup on the speed function's states, ``L = B/d_e`` (saturated, they
+  settle at the function's zeros: for a PI exactly the "pi" mode's rule), when it has a
+  feedthrough ``d_e ≠ 0`` and is minimum phase; otherwise none.
 
 Rate limit (``max_torque_rate`` R): the motor torque becomes a state ``T_m`` that follows the
 saturated command through a first-order lag whose slew rate is clipped,
@@ -316,9 +318,27 @@ def _linear(cfg, td):
     td[T_GE] = 0.0 if integ else (nume[-1] if nume.size else 0.0) / den_e[-1]
     td[T_GT] = (numt[-1] if numt.size else 0.0) / den_t[-1]
     _put(td, A=_blockdiag(Ae, At), Bcol=[(range(ne), 0), (range(ne, ne + nt), 1)], C=np.concatenate([Ce, Ct]),
-         D=(de, dt), L=np.zeros(ne + nt))
+         D=(de, dt), L=np.concatenate([_anti_windup(Ae, Ce, de), np.zeros(nt)]))
     return {"speed_numerator": tuple(nume), "speed_denominator": tuple(den_e), "torque_numerator": tuple(numt),
             "torque_denominator": tuple(den_t)}
+
+
+def _anti_windup(A, C, d):
+    """Back-calculation gain of the speed transfer function's states (controllable canonical form,
+    B = e_1): ``L = B/d``. Saturated, the states then follow ``z' = (A − B C/d) z + ...``, whose
+    eigenvalues are the transfer function's zeros (Åström & Hägglund 2006, §6.5, observer form;
+    for a PI, ``L = 1/kp``: the tracking time kp/ki of the "pi" mode). Only for a proper transfer
+    function with a feedthrough ``d ≠ 0`` and its zeros in the left half-plane (minimum phase);
+    otherwise no anti-windup (0): the states would not settle while saturated."""
+    L = np.zeros(A.shape[0])
+    if A.shape[0] == 0 or d == 0.0:
+        return L
+    L[0] = 1.0 / d
+    Z = A.copy()
+    Z[0, :] -= C / d
+    if not np.all(np.linalg.eigvals(Z).real < 0.0):
+        L[0] = 0.0
+    return L
 
 
 def _blockdiag(A1, A2):
