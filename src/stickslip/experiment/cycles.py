@@ -41,6 +41,8 @@ RESOLUTION = 1e-3
 #: Gauss-Newton passes of the per-cycle time shift (re-synchronisation) and its bound, samples
 SHIFT_PASSES = 5
 MAX_SHIFT = 3.0
+#: the passes stop once no cycle's shift moves by more than this, samples
+SHIFT_TOL = 1e-6
 
 
 @dataclass
@@ -193,30 +195,79 @@ def cycle_residuals(sim, breaks_sim, mc: MeasuredCycles, weights=None) -> np.nda
     :data:`MAX_SHIFT` samples). One more term per cycle compares the time to the next breakaway,
     ``(T_sim − T_i) / σ_T`` (σ_T: the measured cycle-to-cycle scatter, at least one sample).
     ``weights`` scales each signal's residual (default 1).
+
+    All cycles are evaluated together (one interpolation per signal and pass, per-cycle sums by
+    ``bincount``); the order of the result is :func:`residual_layout`'s.
     """
     t = np.asarray(sim["time"].values, float)
     dt = float(np.median(np.diff(t)))
     n_sim = max(len(breaks_sim) - 1, 1)
+    flat = _flat_cycles(mc)
     sims = {name: np.asarray(sim[name].values, float) for name in mc.signals}
     rates = {name: np.gradient(v, t) for name, v in sims.items()}
     events = transitions(sim)
     scale = {name: (1.0 if weights is None else weights.get(name, 1.0)) / mc.sigma[name] for name in mc.signals}
-    per_cycle, t_sim = [], np.empty(mc.n_cycles)
-    for i in range(mc.n_cycles):
-        k = i % n_sim  # measured cycle i against the model's cycle i after its transient
-        t0 = breaks_sim[k]
-        t_sim[i] = breaks_sim[k + 1] - t0 if k + 1 < len(breaks_sim) else math.inf
-        shift = 0.0
-        for _ in range(SHIFT_PASSES):
-            d, g = _cycle_diff(t, t0 + shift, sims, rates, scale, mc, i, events)
-            gg = float(g @ g)
-            if not gg > 0:
-                break
-            shift = float(np.clip(shift - float(d @ g) / gg, -MAX_SHIFT * dt, MAX_SHIFT * dt))
-        d, _ = _cycle_diff(t, t0 + shift, sims, rates, scale, mc, i, events)
-        per_cycle.append(d)
+    k = np.arange(mc.n_cycles) % n_sim  # measured cycle i against the model's cycle i after its transient
+    t0 = np.asarray(breaks_sim, float)[k]
+    nxt = k + 1 < len(breaks_sim)
+    t_sim = np.where(nxt, np.asarray(breaks_sim, float)[np.minimum(k + 1, len(breaks_sim) - 1)] - t0, math.inf)
+    shift = np.zeros(mc.n_cycles)
+    for _ in range(SHIFT_PASSES):
+        parts = _all_diffs(t, t0 + shift, sims, rates, scale, mc, flat, events)
+        dg = sum(np.bincount(f["cycle"], d * g, mc.n_cycles) for (d, g), f in zip(parts, flat["signals"]))
+        gg = sum(np.bincount(f["cycle"], g * g, mc.n_cycles) for (_d, g), f in zip(parts, flat["signals"]))
+        ok = gg > 0
+        step = np.where(ok, dg / np.where(ok, gg, 1.0), 0.0)
+        new = np.where(ok, np.clip(shift - step, -MAX_SHIFT * dt, MAX_SHIFT * dt), shift)
+        converged = bool(np.all(np.abs(new - shift) <= SHIFT_TOL * dt))
+        shift = new
+        if converged:
+            break
+    parts = _all_diffs(t, t0 + shift, sims, rates, scale, mc, flat, events)
     sig_t = max(float(np.std(mc.periods, ddof=1)) if mc.n_cycles > 1 else 0.0, dt)
-    return np.concatenate(per_cycle + [(t_sim - mc.periods) / sig_t])
+    d = np.concatenate([d for d, _g in parts])[flat["order"]] if parts else np.empty(0)
+    return np.concatenate([d, (t_sim - mc.periods) / sig_t])
+
+
+def _flat_cycles(mc: MeasuredCycles) -> dict:
+    """Per signal, every cycle's samples in one array (with each sample's cycle index), and the
+    permutation from that signal-major order to :func:`residual_layout`'s cycle-major one."""
+    cached = getattr(mc, "_flat", None)
+    if cached is not None:
+        return cached
+    signals, offsets, off = [], [], 0
+    for name in mc.signals:
+        sizes = [v.size for v in mc.values[name]]
+        signals.append({"tau": np.concatenate(mc.tau[name]) if sizes else np.empty(0),
+                        "value": np.concatenate(mc.values[name]) if sizes else np.empty(0),
+                        "cycle": np.repeat(np.arange(mc.n_cycles), sizes),
+                        "count": np.asarray(sizes, float)})
+        offsets.append(off + np.concatenate([[0], np.cumsum(sizes)]))
+        off += sum(sizes)
+    order = [np.arange(o[i], o[i + 1]) for i in range(mc.n_cycles) for o in offsets]
+    out = {"signals": signals, "order": np.concatenate(order).astype(int) if order else np.empty(0, int)}
+    mc._flat = out
+    return out
+
+
+def _all_diffs(t, starts, sims, rates, scale, mc, flat, events):
+    """Per signal, the scaled differences of all cycles (signal-major) and their derivative in
+    each cycle's start time: angles as increments (each cycle's mean removed), the jumping
+    signals tapered at the simulated transitions."""
+    out, step = [], t[1] - t[0]
+    for name, f in zip(mc.signals, flat["signals"]):
+        q = starts[f["cycle"]] + f["tau"]
+        d = np.interp(q, t, sims[name]) - f["value"]
+        g = np.interp(q, t, rates[name])
+        if name in ANGLES:
+            n = np.where(f["count"] > 0, f["count"], 1.0)
+            d = d - (np.bincount(f["cycle"], d, mc.n_cycles) / n)[f["cycle"]]
+            g = g - (np.bincount(f["cycle"], g, mc.n_cycles) / n)[f["cycle"]]
+        if name in JUMPING:
+            taper = _taper(q, events, step)
+            d, g = d * taper, g * taper
+        out.append((d * scale[name], g * scale[name]))
+    return out
 
 
 def transitions(sim) -> np.ndarray:
@@ -244,24 +295,6 @@ def _taper(times, events, dt):
     if events.size > 1:
         d = np.minimum(d, np.abs(times - events[k - 1]))
     return np.clip(d / dt - 1.0, 0.0, 1.0)
-
-
-def _cycle_diff(t, start, sims, rates, scale, mc, i, events):
-    """Scaled differences of cycle ``i`` (all signals) and their derivative in the start time."""
-    ds, gs = [], []
-    dt = t[1] - t[0]
-    for name in mc.signals:
-        tau, v = mc.tau[name][i], mc.values[name][i]
-        d = np.interp(start + tau, t, sims[name]) - v
-        g = np.interp(start + tau, t, rates[name])
-        if name in ANGLES and d.size:
-            d, g = d - d.mean(), g - g.mean()
-        if name in JUMPING:
-            taper = _taper(start + tau, events, dt)
-            d, g = d * taper, g * taper
-        ds.append(d * scale[name])
-        gs.append(g * scale[name])
-    return np.concatenate(ds), np.concatenate(gs)
 
 
 def residual_layout(mc: MeasuredCycles) -> np.ndarray:
