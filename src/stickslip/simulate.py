@@ -37,7 +37,7 @@ def summary_attrs(res) -> dict:
     return out
 
 
-def simulate(config):
+def simulate(config, *, output_from=0.0):
     """Integrate one run of a model config with exact stick/slip events.
 
     Parameters
@@ -45,6 +45,9 @@ def simulate(config):
     config : Config, dict or path
         See :func:`stickslip.load_config`. ``[simulation]`` sets duration (s), output_step (s),
         rtol and initial ("rest" or "equilibrium").
+    output_from : float
+        Keep the outputs from this time on (s; the grid stays ``k · output_step``): the run still
+        starts at t = 0, only a transient nobody looks at is not recorded.
 
     Returns
     -------
@@ -66,7 +69,11 @@ def simulate(config):
         raise ConfigError("simulation.output_step", f"must lie in (0, duration], got {dt:g} s")
     G[L.G_TEND] = duration
     n = int(math.floor(duration / dt * (1 + 1e-12))) + 1
-    t = np.arange(n) * dt
+    if not 0 <= output_from <= duration:
+        raise ConfigError("output_from", f"must lie in [0, duration = {duration:g} s], got {output_from!r}")
+    first = int(math.ceil(output_from / dt * (1 - 1e-12)))
+    t = np.arange(first, n) * dt
+    n = t.size
     P, tw, tT = pack(p)
     eng = model.engine_for(p)
     if G[L.G_INIT] == L.INIT_EQUILIBRIUM and not eng.steady_rotation(P, tw, tT, np.zeros(eng.NS)):
