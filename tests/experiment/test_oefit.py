@@ -113,6 +113,52 @@ def test_bootstrap_intervals(measured, tmp_path):
     assert "bootstrap (4 refits)" in r.summary()
 
 
+MC_SEEDS = range(100, 106)
+#: sub-sample phases of the independent records (their sampling instants fall between the model's)
+MC_PHASES = 10
+
+
+@pytest.fixture(scope="module")
+def independent_fits():
+    """The sampling distribution of the fit, by Monte Carlo: the truth measured again and again,
+    each record with its own noise, encoder zero and sub-sample sampling phase, each fitted as the
+    test's record is. Returns the fits and the errors log(fitted/true) per key."""
+    fine = simulate(_truth(duration=16.01).replace({"simulation.output_step": 0.001 / MC_PHASES}))
+    q = 2 * math.pi / 1000
+    start = {"string.stiffness": 1.8, "rotor.inertia": 0.011, "rotor.damping": 0.0055}
+    fits, errors = [], []
+    for seed in MC_SEEDS:
+        rng = np.random.default_rng(seed)
+        s = fine.isel(time=slice(int(rng.integers(MC_PHASES)), None, MC_PHASES))
+        s = s.assign_coords(time=s["time"].values - s["time"].values[0])
+        s = s.assign({a: s[a] + rng.uniform(0.0, q) for a in ("bit_angle", "top_angle")})
+        r = identify_output(synthesize(s, wob="550 N", seed=seed), _truth(), list(TRUTH), windows=WINDOW, start=start)
+        fits.append(r)
+        errors.append([math.log(r.fitted[k] / v) for k, v in TRUTH.items()])
+    return fits, np.array(errors)
+
+
+@pytest.mark.slow
+def test_bootstrap_has_the_spread_of_independent_records(independent_fits):
+    """The bootstrap's spread is the fit's own sampling spread (Monte Carlo over independent
+    records); no refit stays at the estimate; the Jacobian σ is not narrower than that spread."""
+    fits, errors = independent_fits
+    r = fits[0]
+    b = bootstrap(r, 12, seed=2)
+    assert b["n"] == 12 and b["failed"] == 0
+    rms = np.sqrt(np.mean(errors**2, axis=0))
+    for i, k in enumerate(TRUTH):
+        logs = np.log(b["samples"][k] / r.fitted[k])
+        assert np.all(np.abs(logs) > 1e-7), f"{k}: a refit stayed at the estimate"
+        spread = float(np.std(logs, ddof=1))
+        jac = np.mean([f.uncertainty[k] / f.fitted[k] for f in fits])
+        print(f"{k}: Monte Carlo rms {100 * rms[i]:.4f} %, bootstrap std {100 * spread:.4f} %, Jacobian {100 * jac:.4f} %")
+        assert 1 / 3 < rms[i] / spread < 3, f"{k}: bootstrap spread {spread:.3g} vs Monte Carlo {rms[i]:.3g}"
+        assert jac > 0.5 * rms[i], f"{k}: Jacobian sigma {jac:.3g} below the Monte Carlo spread {rms[i]:.3g}"
+        lo, hi = b["interval"][k]
+        assert lo < r.fitted[k] < hi
+
+
 @pytest.fixture(scope="module")
 def other_force(tmp_path_factory):
     """The same rig at a 9 % higher brake force: the period and peak change."""
@@ -179,6 +225,7 @@ def test_cli_identify_output_error_and_validate(measured, other_force, tmp_path,
 @pytest.mark.parametrize("argv, field", [
     (["--method", "output-error", "--signals", "bit_sped"], "signals"),
     (["--method", "output-error", "--bootstrap", "-1"], "--bootstrap"),
+    (["--method", "output-error", "--bootstrap", "1"], "--bootstrap"),
     (["--signals", "bit_speed"], "--signals"),
     (["--window", "10:12", "--window", "12:14"], "--window"),
     (["--method", "output-error", "--local", "string.stifness"], "string.stifness"),

@@ -274,8 +274,8 @@ def _run_output_error(args, ds, cfg):
     if args.feature_weight is not None and not args.feature_weight > 0:
         raise ConfigError("--feature-weight", f"must be a positive number, got {args.feature_weight:g}")
     features = [f.strip() for f in args.features.split(",") if f.strip()] if args.features else ()
-    if args.bootstrap < 0:
-        raise ConfigError("--bootstrap", f"must be a non-negative number of refits, got {args.bootstrap}")
+    if args.bootstrap < 0 or args.bootstrap == 1:
+        raise ConfigError("--bootstrap", f"must be 0 (none) or at least 2 refits, got {args.bootstrap}")
     windows = [parse_window(w) for w in args.window] if args.window else [None]
     local = [k.strip() for k in args.local.split(",") if k.strip()] if args.local else ()
     result = identify_output(ds, cfg, args.fit, windows=windows, local=local, signals=args.signals,

@@ -27,9 +27,11 @@ finite and within a factor 1.5 of the value (σ_log < 0.2), when halving or doub
 χ² by more than the 95 % χ²₁ quantile (a profile check that finite-difference noise cannot fool)
 and when it is not at the search bound (a factor 20 from its start) — a key that changes nothing
 fails and gets an unbounded interval. :func:`bootstrap` gives parametric-bootstrap
-intervals (refits on records resimulated from the fitted model through the measurement chain:
-encoder counts, noise of the estimated σ); they come out too narrow (docs/experiments.md), so the
-Jacobian intervals are the ones to use.
+intervals: the whole fit repeated on records resimulated from the fitted model through the
+measurement chain (random encoder zero and sub-sample phase, the record's noise and invalid
+stretches, model error by a moving-block bootstrap of the residual); their spread is the fit's
+sampling spread measured by Monte Carlo, where the Jacobian σ is 4–9 times too wide for keys the
+noise-free current pins down (docs/experiments.md).
 """
 
 from __future__ import annotations
@@ -58,6 +60,8 @@ BOUND = math.log(20.0)
 DIFF_STEP = 0.01
 TORQUE_KEYS = ("friction.static_torque", "friction.dynamic_torque", "friction.torques")
 Z95 = 1.959963984540054
+#: the model's outputs are recorded from this long before ``settle`` on, s
+RECORD_MARGIN = 0.5
 
 
 @dataclass
@@ -142,7 +146,13 @@ class _Problem:
     targets: list = None
     feature_weight: float = 1.0
     diff_step: float = 0.01
-
+    #: how the fit was made, for refits (:func:`~.uncertainty.bootstrap`): the bit.wob is each
+    #: window's measured mean; the stick tolerance and cut-off as given; least-squares settings
+    use_wob: bool = False
+    stick_tolerance: object = None
+    cutoff: object = None
+    max_nfev: int = 80
+    reweight: bool = True
 
     @property
     def n_params(self):
@@ -171,7 +181,8 @@ class _Problem:
     def simulate(self, x, w):
         from ..simulate import simulate
 
-        sim = simulate(self.base[w].replace(self.changes(x, w)))
+        # the transient before the compared cycles is integrated, not recorded
+        sim = simulate(self.base[w].replace(self.changes(x, w)), output_from=max(0.0, self.settle - RECORD_MARGIN))
         breaks = simulated_breakaways(sim, self.settle, self.tolerances[w], **self.opts)
         if breaks.size < 2:
             raise DataError("model", "the model does not stick-slip")
@@ -250,7 +261,8 @@ def _setup(runs, windows, base, shared, local, signals, settle, opts, stick_tole
         p0[k] = v if k in shared else [v] * len(windows)
         if k in shared:
             names.append(k)
-    prob = _Problem(cfgs, names, local, p0, cycles, tols, settle, opts)
+    prob = _Problem(cfgs, names, local, p0, cycles, tols, settle, opts, use_wob=use_wob,
+                    stick_tolerance=stick_tolerance, cutoff=cutoff)
     if base.get("friction.law") in ("coulomb", "table"):
         prob.factors = factors
     return prob, base
@@ -327,7 +339,7 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
         _set_features(prob, features, feature_weight, runs, windows, cutoff, opts)
     prob.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles + len(prob.features)
                   for mc in prob.cycles]
-    prob.diff_step = diff_step
+    prob.diff_step, prob.max_nfev, prob.reweight = diff_step, int(max_nfev), bool(reweight)
     res, nfev = _fit(prob, max_nfev, diff_step, reweight)
     out = _result(prob, res, windows, runs, base, nfev, _time.perf_counter() - t_start, opts, stick_tolerance,
                   cutoff)

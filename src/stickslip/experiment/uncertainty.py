@@ -20,6 +20,9 @@ from .cycles import measured_cycles
 __all__ = ["bootstrap"]
 
 PROFILE_STEP = math.log(2.0)
+#: sub-sample phases of a replicate's sampling instants (see :func:`bootstrap`)
+PHASES = 8
+ANGLE_CHANNELS = ("bit_angle", "top_angle")
 CHI2_95 = 3.841458820694124
 
 
@@ -76,38 +79,70 @@ def _covariance(J, chi2, m, n):
     return sd, corr, s2
 
 
-def bootstrap(result, n=20, *, seed=0, max_nfev=40) -> dict:
-    """Parametric bootstrap: refit ``n`` times on records resimulated from the fitted model.
+def bootstrap(result, n=20, *, seed=0, max_nfev=None) -> dict:
+    """Parametric bootstrap: repeat the whole fit ``n`` times on records resimulated from the fit.
 
-    Each replicate simulates every window with the fitted values at its operating point and passes
-    it through the measurement chain of :func:`~.synthetic.synthesize` — encoder quantisation at
-    the record's resolution with a random encoder zero, Gaussian speed and torque noise of the σ
-    estimated from the record —,
-    finds the breakaways again and refits from the estimate. So the spread includes what the noise
-    does to the breakaway times and the counts, not only white noise on the samples.
+    Each replicate (:func:`_replicate`) is made the way the record was: the fitted model, simulated
+    from rest, read by the measurement chain of :func:`~.synthetic.synthesize` at sampling instants
+    that fall anywhere between the model's (a random sub-sample phase: the rig's clock is not the
+    model's), with a random encoder zero, quantised at the record's resolution, with the speed,
+    torque and current noise estimated from the record, the record's own invalid stretches, and —
+    for a signal the model could not follow (reweighted to its misfit, model error) — the fit's
+    residual of that signal added back by a moving-block bootstrap (its autocorrelation kept). It
+    is then fitted as the record was (:func:`~.oefit._fit`: same start, breakaways, stick tolerance,
+    operating point — the replicate's mean brake force — and feature targets measured again, signal
+    weights re-estimated). The encoder quantisation repeats nearly identically from cycle to cycle,
+    so it does not average out over cycles: its spread comes from the zero and the phase.
 
-    Returns (and stores in ``result.bootstrap``) ``{"n", "samples": {key: array}, "interval":
-    {key: (lo, hi)}, "percentile", "bias", "std"}``: ``interval`` is the basic (reverse-percentile)
-    95 % interval — the refits' 2.5–97.5 % offsets from the estimate, reflected about it, so a bias
-    of the method (the refits' mean offset, ``bias``) is taken out —; ``percentile`` the plain one.
+    Returns (and stores in ``result.bootstrap``) ``{"n", "failed", "samples": {key: array},
+    "interval": {key: (lo, hi)}, "percentile", "bias", "std"}``: ``interval`` is the basic
+    (reverse-percentile) 95 % interval — the refits' 2.5–97.5 % offsets from the estimate, reflected
+    about it, so a bias of the method (the refits' mean offset, ``bias``) is taken out —;
+    ``percentile`` the plain one; ``std`` the refits' standard deviation (SI).
     """
-    import copy
+    from ..errors import ConfigError, DataError, StickSlipError
 
-    from .oefit import _solve
-
+    if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
+        raise ConfigError("bootstrap", f"needs a whole number of at least 2 refits, got {n!r}")
     prob, diff_step = result._problem
     x_hat = np.array([math.log(result.fitted[k] / prob.p0[k]) for k in prob.shared]
                      + [math.log(result.local[k][w] / prob.p0[k][w]) for w in range(len(prob.cycles))
                         for k in prob.local])
-    draws = []
-    for b in range(int(n)):
-        p = copy.copy(prob)
-        p.cycles = [_resimulated(prob, x_hat, w, result.measured[w], seed * 1000 + b * 10 + w)
-                    for w in range(len(prob.cycles))]
-        p.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles for mc in p.cycles]
-        res, _ = _solve(p, x_hat, max_nfev, diff_step)
-        draws.append(res.x[: len(prob.shared)])
-    draws = np.array(draws)
+    rng = np.random.default_rng(seed)
+    errors = _model_errors(prob, x_hat)
+    draws, failed = [], 0
+    for _ in range(int(n)):
+        try:
+            p = _replicate_problem(prob, x_hat, result.measured, rng, errors)
+            x = _refit(p, x_hat, int(max_nfev or prob.max_nfev), diff_step)
+        except StickSlipError:
+            failed += 1  # e.g. a replicate whose noise hides the stick phases
+            continue
+        draws.append(x[: len(prob.shared)])
+    if len(draws) < 2:
+        raise DataError("bootstrap", f"{failed} of {n} refits failed: no bootstrap interval")
+    out = _summary(prob, x_hat, np.array(draws), result)
+    out["failed"] = failed
+    result.bootstrap = out
+    return out
+
+
+def _refit(p, x_hat, max_nfev, diff_step):
+    """The fit repeated on a replicate: from the fit's own start (not from the estimate, where
+    the refit would stay: the residual is rough on scales finer than its uncertainty), weights
+    re-estimated. Should it end above the cost of the parameters the replicate was made with (a
+    local minimum: that point is known to be better), it is polished from there instead."""
+    from .oefit import _fit, _solve
+
+    res, _ = _fit(p, max_nfev, diff_step, p.reweight)
+    if 2 * res.cost > float(np.sum(p.residual(x_hat) ** 2)):
+        other, _ = _solve(p, x_hat, max_nfev, diff_step)
+        if other.cost < res.cost:
+            res = other
+    return res.x
+
+
+def _summary(prob, x_hat, draws, result) -> dict:
     samples = {k: prob.p0[k] * np.exp(draws[:, i]) for i, k in enumerate(prob.shared)}
     interval, bias = {}, {}
     for i, k in enumerate(prob.shared):
@@ -116,37 +151,132 @@ def bootstrap(result, n=20, *, seed=0, max_nfev=40) -> dict:
         # basic (reverse-percentile) interval: the refits' offset from the estimate, the other way
         interval[k] = (prob.p0[k] * math.exp(2 * xk - hi), prob.p0[k] * math.exp(2 * xk - lo))
         bias[k] = float(result.fitted[k] * (math.exp(float(np.mean(draws[:, i])) - xk) - 1.0))
-    out = {"n": int(n), "samples": samples, "interval": interval, "bias": bias,
-           "percentile": {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5))) for k, v in samples.items()},
-           "std": {k: float(np.std(v, ddof=1)) for k, v in samples.items()}}
-    result.bootstrap = out
-    return out
+    return {"n": int(draws.shape[0]), "samples": samples, "interval": interval, "bias": bias,
+            "percentile": {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5))) for k, v in samples.items()},
+            "std": {k: float(np.std(v, ddof=1)) for k, v in samples.items()}}
 
 
-def _resimulated(prob, x, w, ds, seed):
-    """Window ``w`` resimulated with parameters ``x`` and measured again (see :func:`bootstrap`)."""
+def _replicate_problem(prob, x, runs, rng, errors):
+    """The fit's problem on a replicate of every window, set up as :func:`~.oefit._setup` did."""
+    import copy
+
+    from .compare import _point_changes
+    from .metrics import measured_metrics
+
+    p = copy.copy(prob)
+    made = [_replicate(prob, x, w, runs[w], rng, errors[w]) for w in range(len(prob.cycles))]
+    p.cycles = [mc for _syn, mc in made]
+    p.tolerances = [mc.tolerance for mc in p.cycles]
+    p.weights = [dict.fromkeys(mc.signals, 1.0) for mc in p.cycles]
+    if prob.use_wob:  # the operating point: the replicate's own mean brake force
+        p.base = [cfg.replace(_point_changes(cfg, "bit.wob", mc.wob, True)) for cfg, mc in zip(prob.base, p.cycles)]
+        if prob.factors is not None:
+            p.factors = [mc.wob / p.cycles[0].wob for mc in p.cycles]
+    if prob.features:
+        p.targets = [measured_metrics(syn, mc.window, stick_tolerance=mc.tolerance, cutoff=prob.cutoff, **prob.opts)
+                     for syn, mc in made]
+    p.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles + len(prob.features)
+               for mc in p.cycles]
+    return p
+
+
+def _replicate(prob, x, w, ds, rng, errors):
+    """Window ``w`` resimulated with parameters ``x`` and measured again (see :func:`bootstrap`):
+    the synthetic record and its :class:`~.cycles.MeasuredCycles`."""
     from ..simulate import simulate
-    from .cycles import noise_sigma
-    from .metrics import _valid_values, _window_mask
     from .synthetic import synthesize
 
     mc = prob.cycles[w]
     t0, t1 = mc.window
-    cfg = prob.base[w].replace(prob.changes(x, w))
-    settle = prob.settle
-    sim = simulate(cfg.replace({"simulation.duration": settle + (t1 - t0) + 0.01}))
-    sim = sim.assign_coords(time=sim["time"].values - settle + t0)
     t = np.asarray(ds["time"].values, float)
-    sel = _window_mask(t, mc.window)
-    noise = {}
-    for name, arg in (("bit_speed", "speed_noise"), ("bit_torque", "torque_noise")):
-        noise[arg] = float(noise_sigma(_valid_values(ds, name)[sel])) if name in ds else 0.0
-    cpr = next((ds[a].attrs.get("counts_per_rev") for a in ("bit_angle", "top_angle") if a in ds), None)
-    if cpr:  # the encoders' zero is arbitrary: a random phase per replicate decorrelates the counts
-        rng = np.random.default_rng(seed)
+    dt = float(np.median(np.diff(t)))
+    cfg = prob.base[w].replace({**prob.changes(x, w), "simulation.duration": prob.settle + (t1 - t0) + 2 * dt,
+                                "simulation.output_step": dt / PHASES})
+    sim = simulate(cfg).isel(time=slice(int(rng.integers(PHASES)), None, PHASES))  # a sub-sample phase
+    sim = sim.assign_coords(time=t0 - prob.settle + dt * np.arange(sim.sizes["time"]))
+    noise, extra = _record_noise(ds, mc.window)
+    cpr = next((ds[a].attrs.get("counts_per_rev") for a in ANGLE_CHANNELS if a in ds), None)
+    if cpr:  # the encoders' zero is arbitrary
         q = 2 * math.pi / float(cpr)
-        sim = sim.assign({a: sim[a] + rng.uniform(0.0, q) for a in ("bit_angle", "top_angle") if a in sim})
-    fs = float(ds.attrs.get("sample_rate") or 1.0 / np.median(np.diff(t)))
-    syn = synthesize(sim, sample_rate=fs, counts_per_rev=int(cpr) if cpr else None, wob=mc.wob if
-                     math.isfinite(mc.wob) else None, seed=seed, **noise)
-    return measured_cycles(syn, mc.window, mc.signals, stick_tolerance=mc.tolerance, **prob.opts)
+        sim = sim.assign({a: sim[a] + rng.uniform(0.0, q) for a in ANGLE_CHANNELS if a in sim})
+    syn = synthesize(sim, sample_rate=1.0 / dt, counts_per_rev=int(cpr) if cpr else None,
+                     wob=mc.wob if math.isfinite(mc.wob) else None, seed=int(rng.integers(2**31)), **noise)
+    syn = syn.assign({k: syn[k] + rng.normal(0.0, s, syn.sizes["time"]) for k, s in extra.items() if k in syn})
+    syn = _add_model_error(syn, mc.window, errors, rng)
+    syn = _invalid_as_in(syn, ds)
+    from .cycles import measured_cycles
+
+    return syn, measured_cycles(syn, mc.window, mc.signals, stick_tolerance=prob.stick_tolerance, cutoff=prob.cutoff,
+                                **prob.opts)
+
+
+def _record_noise(ds, window):
+    """Noise σ of the record's channels in the window: synthesize's arguments, and other channels
+    (the motor current) to add separately."""
+    from .cycles import noise_sigma
+    from .metrics import _valid_values, _window_mask
+
+    sel = _window_mask(np.asarray(ds["time"].values, float), window)
+    names = ("bit_speed", "bit_torque", "wob", "current")
+    sig = {name: float(noise_sigma(_valid_values(ds, name)[sel])) for name in names if name in ds}
+    sig = {k: v if math.isfinite(v) else 0.0 for k, v in sig.items()}
+    noise = {"speed_noise": sig.get("bit_speed", 0.0), "torque_noise": sig.get("bit_torque", 0.0),
+             "wob_noise": sig.get("wob", 0.0)}
+    return noise, {k: v for k, v in sig.items() if k == "current" and v > 0}
+
+
+def _invalid_as_in(syn, ds):
+    """The record's invalid samples (NaN or flagged) made invalid in the replicate too."""
+    from .metrics import _valid_values
+
+    t = np.asarray(ds["time"].values, float)
+    dt = float(np.median(np.diff(t)))
+    idx = np.rint((np.asarray(syn["time"].values, float) - t[0]) / dt).astype(int)
+    inside = (idx >= 0) & (idx < t.size)
+    out = {}
+    for name in syn.data_vars:
+        if name in ds and np.issubdtype(syn[name].dtype, np.floating):
+            bad = np.zeros(idx.size, bool)
+            bad[inside] = ~np.isfinite(_valid_values(ds, name)[idx[inside]])
+            if bad.any():
+                out[name] = syn[name].where(~bad)
+    return syn.assign(out) if out else syn
+
+
+def _model_errors(prob, x):
+    """Per window: the fit's residual (SI, in time order over the whole cycles) of each signal the
+    model could not follow (weight < 1 after the reweighting: model error, not sensor noise)."""
+    from .cycles import cycle_residuals, residual_layout
+
+    out = []
+    for w, mc in enumerate(prob.cycles):
+        lacking = [s for s in mc.signals if prob.weights[w].get(s, 1.0) < 1.0]
+        if not lacking:
+            out.append({})
+            continue
+        sim, breaks = prob.simulate(x, w)
+        r, lab = cycle_residuals(sim, breaks, mc), residual_layout(mc)
+        out.append({s: r[lab == mc.signals.index(s)] * mc.sigma[s] for s in lacking})
+    return out
+
+
+def _add_model_error(syn, window, errors, rng):
+    """Add to each signal in ``errors`` a moving-block bootstrap of its residual over the window:
+    blocks of 4 correlation times, so the misfit keeps its autocorrelation."""
+    from .cycles import correlation_time
+    from .metrics import _window_mask
+
+    if not errors:
+        return syn
+    sel = _window_mask(np.asarray(syn["time"].values, float), window)
+    out = {}
+    for name, e in errors.items():
+        if name not in syn or e.size < 4:
+            continue
+        block = int(min(max(1, math.ceil(4 * correlation_time(e))), e.size // 2))
+        starts = rng.integers(0, e.size - block + 1, size=-(-int(sel.sum()) // block))
+        series = np.concatenate([e[a:a + block] for a in starts])[: int(sel.sum())]
+        v = np.array(syn[name].values, float)
+        v[sel] += series
+        out[name] = (syn[name].dims, v, syn[name].attrs)
+    return syn.assign(out)
