@@ -127,3 +127,18 @@ def test_unstable_equilibrium_start_is_not_called_steady(full_scale_path):
     # inside the bistable range the same start is a stable steady state
     m60 = ss.metrics(ss.simulate(cfg.replace({"top_drive.speed": "60 rpm"})))
     assert m60["regime"] == "steady"
+
+
+def test_output_from_records_the_same_run_from_a_later_time(rig_path):
+    """simulate(output_from=T) integrates from t = 0 as always and keeps the outputs from T on:
+    the same samples, bit for bit, on the same k·output_step grid."""
+    cfg = ss.load_config(rig_path).replace({"simulation.duration": 6.0, "simulation.output_step": 0.001})
+    full = ss.simulate(cfg)
+    late = ss.simulate(cfg, output_from=4.0005)
+    assert late["time"].values[0] == pytest.approx(4.001)
+    i = int(np.searchsorted(full["time"].values, late["time"].values[0]))
+    assert late.sizes["time"] == full.sizes["time"] - i
+    for v in full.data_vars:
+        np.testing.assert_array_equal(late[v].values, full[v].values[i:])
+    with pytest.raises(ss.ConfigError, match="output_from"):
+        ss.simulate(cfg, output_from=7.0)
