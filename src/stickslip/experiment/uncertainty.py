@@ -95,10 +95,10 @@ def bootstrap(result, n=20, *, seed=0, max_nfev=None) -> dict:
     so it does not average out over cycles: its spread comes from the zero and the phase.
 
     Returns (and stores in ``result.bootstrap``) ``{"n", "failed", "samples": {key: array},
-    "interval": {key: (lo, hi)}, "percentile", "bias", "std"}``: ``interval`` is the basic
-    (reverse-percentile) 95 % interval — the refits' 2.5–97.5 % offsets from the estimate, reflected
-    about it, so a bias of the method (the refits' mean offset, ``bias``) is taken out —;
-    ``percentile`` the plain one; ``std`` the refits' standard deviation (SI).
+    "interval": {key: (lo, hi)}, "basic", "percentile", "bias", "std"}``: ``interval`` is the 95 %
+    Student-t prediction interval of :func:`_summary` (the refits' mean offset from the estimate,
+    ``bias``, taken out); ``basic`` (reverse-percentile) and ``percentile`` need many more refits
+    than are affordable to reach 95 %; ``std`` the refits' standard deviation (SI).
     """
     from ..errors import ConfigError, DataError, StickSlipError
 
@@ -143,15 +143,26 @@ def _refit(p, x_hat, max_nfev, diff_step):
 
 
 def _summary(prob, x_hat, draws, result) -> dict:
+    """Intervals from the refits' offsets ``d = x_b − x̂`` (log-parameters): ``interval`` the
+    Student-t prediction interval of the estimate's error, ``x̂ − mean(d) ± t₀.₉₇₅,ₙ₋₁ s √(1 + 1/n)``
+    (``s`` the offsets' standard deviation: the error of the estimate is one more draw of ``d``,
+    and with n refits the spread is itself estimated); ``basic`` the reverse-percentile one,
+    ``percentile`` the plain one — with n refits those two reach only about (n − 1)/(n + 1) of the
+    draws (85 % for 12), whatever their nominal 95 %."""
+    from scipy.stats import t as student
+
     samples = {k: prob.p0[k] * np.exp(draws[:, i]) for i, k in enumerate(prob.shared)}
-    interval, bias = {}, {}
+    n = draws.shape[0]
+    half = float(student.ppf(0.975, n - 1)) * math.sqrt(1.0 + 1.0 / n)
+    interval, basic, bias = {}, {}, {}
     for i, k in enumerate(prob.shared):
-        lo, hi = np.percentile(draws[:, i], [2.5, 97.5])
-        xk = x_hat[i]
-        # basic (reverse-percentile) interval: the refits' offset from the estimate, the other way
-        interval[k] = (prob.p0[k] * math.exp(2 * xk - hi), prob.p0[k] * math.exp(2 * xk - lo))
-        bias[k] = float(result.fitted[k] * (math.exp(float(np.mean(draws[:, i])) - xk) - 1.0))
-    return {"n": int(draws.shape[0]), "samples": samples, "interval": interval, "bias": bias,
+        d = draws[:, i] - x_hat[i]
+        centre, sd = x_hat[i] - float(np.mean(d)), float(np.std(d, ddof=1))
+        interval[k] = (prob.p0[k] * math.exp(centre - half * sd), prob.p0[k] * math.exp(centre + half * sd))
+        lo, hi = np.percentile(d, [2.5, 97.5])
+        basic[k] = (prob.p0[k] * math.exp(x_hat[i] - hi), prob.p0[k] * math.exp(x_hat[i] - lo))
+        bias[k] = float(result.fitted[k] * (math.exp(float(np.mean(d))) - 1.0))
+    return {"n": int(n), "samples": samples, "interval": interval, "basic": basic, "bias": bias,
             "percentile": {k: (float(np.percentile(v, 2.5)), float(np.percentile(v, 97.5))) for k, v in samples.items()},
             "std": {k: float(np.std(v, ddof=1)) for k, v in samples.items()}}
 
