@@ -12,7 +12,8 @@ import numpy as np
 
 from ..config import COMMON
 from ..errors import ConfigError
-from ..params import TOP_MODES, Tube, _positive, check, first_bad, shear_modulus
+from . import top_drive as td
+from ..params import Tube, _positive, check, first_bad, shear_modulus
 
 __all__ = ["SCHEMA", "MultiSection", "build", "discretize", "GRAVITY"]
 
@@ -30,8 +31,7 @@ SCHEMA = {
     "discretization": {"element_length": "length", "elements": "dimensionless"},
     "damping": {"mud_damping_factor": "damping_per_length", "structural_damping_ratio": "dimensionless",
                 "top": "rotational_damping", "bit": "rotational_damping"},
-    "top_drive": {"inertia": "inertia", "mode": "choice", "torque": "torque", "speed": "angular_speed",
-                  "kp": "gain_torque_per_speed", "ki": "gain_torque_per_angle"},
+    "top_drive": dict(td.SCHEMA),
     "contact": {"static_friction_coefficient": "dimensionless", "dynamic_friction_coefficient": "dimensionless",
                 "mud_density": "density", "survey": "rows:length,angle", "regularization_speed": "angular_speed"},
     **COMMON,
@@ -69,6 +69,7 @@ class MultiSection:
     regularization_speed: float
     first_mode: float  # ω1 (rad/s), top fixed, bit free, undamped
     structural_damping_ratio: float
+    drive: object = None  # the packed top drive (models.top_drive.TopDrive)
 
     model = "multi_section"
 
@@ -190,13 +191,13 @@ def build(cfg) -> MultiSection:
     k = G * Ip / le
     m = rho * Ip * le
     mud = _to_nodes(_per_element([d for *_, d in secs], counts) * le)
-    td = _top_drive(cfg)
+    mode = cfg.get("top_drive.mode")
+    J_top = _top_inertia(cfg, mode)
     Jbit = cfg.get("bit.inertia", 0.0)
     _positive("bit.inertia", Jbit, allow_zero=True)
     J = _to_nodes(m)
     J = J + np.concatenate([np.zeros(J.shape[:-1] + (J.shape[-1] - 1,)), np.ones(J.shape[:-1] + (1,))], -1) * np.asarray(Jbit)[..., None]
-    J_top = td["top_inertia"] if td["top_mode"] != "speed" or np.all(np.isfinite(td["top_inertia"])) else 0.0
-    J[..., 0] = J[..., 0] + np.nan_to_num(J_top)
+    J[..., 0] = J[..., 0] + (J_top if mode != "speed" or np.all(np.isfinite(J_top)) else 0.0)
     w1 = _first_mode(k, J)
     xi = cfg.get("damping.structural_damping_ratio", 0.0)
     _positive("damping.structural_damping_ratio", xi, allow_zero=True)
@@ -204,13 +205,15 @@ def build(cfg) -> MultiSection:
     for key in ("damping.top", "damping.bit"):
         _positive(key, cfg.get(key, 0.0), allow_zero=True)
     ws, wd, eps = _wall(cfg, secs, counts, le, depth)
+    Z = Ip * np.sqrt(G * rho)
+    drive = td.build(cfg, _String(w1, Z[..., 0], J_top, cfg.get("damping.top", 0.0)))
     return MultiSection(
         elements=int(sum(counts)), depth=depth, element_section=np.repeat(np.arange(len(secs)), counts),
         names=tuple(s[0] for s in secs), stiffness=k, structural_damping=c, node_inertia=J, mud_damping=mud,
-        wall_static=ws, wall_dynamic=wd, wave_speed=np.sqrt(G / rho), impedance=Ip * np.sqrt(G * rho),
+        wall_static=ws, wall_dynamic=wd, wave_speed=np.sqrt(G / rho), impedance=Z,
         friction=cfg.friction, bit_inertia=Jbit, bit_damping=cfg.get("damping.bit", 0.0),
         top_damping=cfg.get("damping.top", 0.0), regularization_speed=eps, first_mode=w1,
-        structural_damping_ratio=xi, **td)
+        structural_damping_ratio=xi, **_drive_fields(drive, J_top))
 
 
 def _first_mode(k, J):
@@ -224,30 +227,36 @@ def _first_mode(k, J):
     return w.reshape(np.shape(k)[:-1]) if np.ndim(k) > 1 else float(w[0])
 
 
-def _top_drive(cfg) -> dict:
-    mode = cfg.get("top_drive.mode")
-    if mode not in TOP_MODES:
-        raise ConfigError("top_drive.mode", f"must be one of {', '.join(TOP_MODES)}, got {mode!r}")
-    out = dict(top_mode=mode, surface_torque=0.0, surface_speed=0.0, kp=0.0, ki=0.0)
-    if mode == "torque":
-        out["surface_torque"] = cfg.require("top_drive.torque", "top_drive.mode = 'torque'")
-    else:
-        out["surface_speed"] = cfg.require("top_drive.speed", f"top_drive.mode = '{mode}'")
-    if mode == "pi":
-        kp = np.asarray(cfg.require("top_drive.kp", "top_drive.mode = 'pi'"), dtype=float)
-        ki = np.asarray(cfg.require("top_drive.ki", "top_drive.mode = 'pi'"), dtype=float)
-        ok = np.isfinite(kp) & (kp >= 0)
-        check("top_drive.kp", ok, lambda: f"PI mode needs kp >= 0, got {first_bad(kp, ok):g}")
-        ok = np.isfinite(ki) & (ki > 0)
-        check("top_drive.ki", ok, lambda: f"PI mode needs ki > 0, got {first_bad(ki, ok):g}")
-        out["kp"], out["ki"] = cfg.get("top_drive.kp"), cfg.get("top_drive.ki")
+def _top_inertia(cfg, mode):
+    """The top-drive inertia (kg·m²; NaN in speed mode when not given), checked."""
+    if mode not in td.MODES:
+        raise ConfigError("top_drive.mode", f"must be one of {', '.join(td.MODES)}, got {mode!r}")
     J = cfg.get("top_drive.inertia")
     if J is None:
-        J = math.nan if mode == "speed" else cfg.require("top_drive.inertia", f"top_drive.mode = '{mode}'")
-    else:
-        _positive("top_drive.inertia", J)
-    out["top_inertia"] = J
-    return out
+        return math.nan if mode == "speed" else cfg.require("top_drive.inertia", f"top_drive.mode = '{mode}'")
+    _positive("top_drive.inertia", J)
+    return J
+
+
+class _String:
+    """What the top-drive tunings need from the string (models.top_drive.build): ω1 with the top held
+    (rad/s), ζ = J√(Gρ) of the top section (its first element), the top's inertia and damping."""
+
+    def __init__(self, w1, zeta, inertia, damping):
+        self._w1, self._zeta, self.inertia, self.damping = w1, zeta, inertia, damping
+
+    def w1(self):
+        return self._w1
+
+    def zeta(self):
+        return self._zeta
+
+
+def _drive_fields(drive, J_top) -> dict:
+    """The record's top-drive fields from the packed component (models.top_drive.TopDrive)."""
+    return dict(drive=drive, top_mode=drive.mode, top_inertia=J_top, surface_torque=drive.entries.get(td.T_T, 0.0),
+                surface_speed=drive.entries.get(td.T_W, 0.0), kp=drive.gains.get("kp", 0.0),
+                ki=drive.gains.get("ki", 0.0))
 
 
 # ------------------------------------------------------------------ wall contact

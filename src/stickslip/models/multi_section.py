@@ -6,7 +6,8 @@ Element e (between nodes e and e+1, length l_e) has stiffness ``k_e = G_e I_e / 
 ``ρ_e I_e l_e``; the mass is **lumped**, half of each element's inertia on each of its nodes, with the
 top-drive inertia on node 0 and the bit inertia on node N (docs/multi_section.md says why lumped)::
 
-    J_i ω_i' = τ_{i−1} − τ_i − d_i ω_i − T_wall,i(ω_i)  (+ T_top at i = 0, − C_bit ω_N − T_bit at i = N)
+    J_i ω_i' = τ_{i−1} − τ_i − d_i ω_i − T_wall,i(ω_i)  (+ T_drive − C_top ω_0 at i = 0,
+                                                          − C_bit ω_N − T_bit at i = N)
     τ_e = k_e x_e + c_e (ω_e − ω_{e+1}),   x_e' = ω_e − ω_{e+1}
 
 with ``d_i`` the mud damping of the string lumped on node i, ``c_e = β k_e`` the structural damping
@@ -14,41 +15,56 @@ with ``d_i`` the mud damping of the string lumped on node i, ``c_e = β k_e`` th
 ``T_wall`` the regularised Coulomb contact with the borehole wall. The bit is exact: stuck/slipping
 modes switched at located events by the engine, with the friction laws of :mod:`.._kernel.friction`.
 
-State ``y`` (NS = 2N + 3): bit angle, the N element twists x_e (top down), the N + 1 node speeds
-ω_0 (top) … ω_N (bit), and the PI integral ∫(Ω_ref − ω_0)dt. The state count depends on N, so the
-model declares its kernel per element count (:func:`kernel`, see :mod:`.base`); the compiled functions
-below read N from ``P``. One engine is compiled (and cached) per element count.
+The top drive is the shared component :mod:`.top_drive` (every mode: speed, torque, pi,
+soft_torque, z_torque, linear; max_torque, max_torque_rate), exactly as in the 2-DOF model: it sees
+the top speed ω_0 and the first element's torque ``τ_0`` (the torque the string takes from the
+drive) and gives ``T_drive``; in speed mode ω_0 is held at the set point and the surface torque is
+the reaction ``τ_0 + (d_0 + C_top) ω_0 + T_wall,0``.
+
+State ``y``: bit angle, the N element twists x_e (top down), the N + 1 node speeds ω_0 (top) … ω_N
+(bit), then the top drive's states at ``Z0 = 2N + 2`` (NTDS of them: 0 in speed and torque mode, 1
+for a PI or SoftTorque without rate limit, the PI integral ∫(Ω_ref − ω_0)dt, else
+``top_drive.NSTATES``). NS = 2N + 2 + NTDS. The kernel below is written once against the module
+constants ``TD`` (the top drive's variant), ``NTDS`` and ``NS``; :func:`kernel` compiles one variant
+per (element count, top-drive variant) with ``build.specialise`` (the functions read N from ``P``),
+each compiled once and cached by numba.
 """
 
 from __future__ import annotations
 
-import functools
-import hashlib
-import inspect
 import math
 import sys
-import types
 
 import numpy as np
 from numba import njit
 
+from .._kernel.build import specialise
 from .._kernel.codes import STUCK
 from .._kernel.friction import NF, contact_torque, dynamic_torque, pack_friction
 from .._kernel.friction import static_torque as _static
 from . import register
+from . import top_drive as td
 from ._multi_section_build import SCHEMA, MultiSection, build
 from .base import Model, Variable
 
 # ---- scalar parameters; then the top-drive block, the friction block and the per-node/element arrays
-NEL, C_BIT, EPS, TAU, TREF, KTOT, JB, CSUM, TSMIN = range(9)
-TD0 = 9  # top-drive block: mode, damping, torque, speed, kp, ki
-TD_MODE, TD_C, TD_T, TD_W, TD_KP, TD_KI = range(6)
-F0 = TD0 + 6
+NEL, C_BIT, EPS, TAU, TREF, KTOT, JB, CSUM, TSMIN, C_TOP = range(10)
+TD0 = 10  # top-drive block (models.top_drive)
+F0 = TD0 + td.NTD
 A0 = F0 + NF  # start of the arrays
-TOP_TORQUE, TOP_SPEED, TOP_PI = 0, 1, 2
-TOP_MODES = {"torque": TOP_TORQUE, "speed": TOP_SPEED, "pi": TOP_PI}
+TOP_TORQUE, TOP_SPEED, TOP_PI = td.MODE_TORQUE, td.MODE_SPEED, td.MODE_PI
+TOP_MODES = dict(td.MODES)
 NOUT = 2  # bit torque, surface torque
 BIT_ANGLE = 0
+KERNEL_DEPENDENCIES = (td,)
+# ---- the top drive's compiled variant (models.top_drive): this file is the full one; kernel()
+# compiles the variant each record needs (build.specialise), overriding TD, NTDS, NS, BIT_SPEED and
+# NORM_STATES for its element count (NS and BIT_SPEED below are those of one element)
+TD = td.V_FULL
+NTDS = td.VARIANT_STATES[TD]  # the top drive's states allocated
+NS = 2 * 1 + 2 + NTDS
+BIT_SPEED = 2 * 1 + 1
+NORM_STATES = 2 * 1 + 3  # the error norm's average: over 2N + 3 states, as before the shared drive
 
 
 def offsets(n):
@@ -71,28 +87,33 @@ def _layout(P):
 
 
 @njit(cache=True, error_model="numpy")
-def wall_torque(ts, td, eps, w):
+def wall_torque(ts, td_, eps, w):
     """Regularised Coulomb wall torque on a node at speed w (N·m, opposing w): rises linearly to the
-    static limit ``ts`` at |w| = eps, falls linearly to the dynamic ``td`` at 2·eps, then stays."""
+    static limit ``ts`` at |w| = eps, falls linearly to the dynamic ``td_`` at 2·eps, then stays."""
     if ts == 0.0:
         return 0.0
     v = abs(w)
     if v < eps:
         m = ts * v / eps
     elif v < 2.0 * eps:
-        m = ts + (td - ts) * (v - eps) / eps
+        m = ts + (td_ - ts) * (v - eps) / eps
     else:
-        m = td
+        m = td_
     return m if w > 0.0 else -m
 
 
-@njit(cache=True, error_model="numpy")
-def drive_torque(P, o, w_top, e):
-    """Top-drive torque (N·m) in torque or PI mode (block at offset ``o``; a shared component's
-    contract: mode, damping, torque, speed, kp, ki), net of the drive's own viscous damping."""
-    if int(P[o + TD_MODE]) == TOP_TORQUE:
-        return P[o + TD_T] - P[o + TD_C] * w_top
-    return P[o + TD_KP] * (P[o + TD_W] - w_top) + P[o + TD_KI] * e - P[o + TD_C] * w_top
+@njit(cache=True, inline="always", error_model="numpy")
+def top_string_torque(P, y):
+    """τ_0 (N·m): the first element's torque, the torque the string takes from the drive."""
+    n = int(P[NEL])
+    return P[A0 + n + 1] * y[1] + P[A0 + 2 * n + 1] * (y[n + 1] - y[n + 2])
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def drive_torque(P, y, ts):
+    """The top drive's torque (N·m), not in speed mode (models.top_drive; states at Z0 = 2N + 2)."""
+    n = int(P[NEL])
+    return td.drive_torque(P, TD0, y, 2 * n + 2, y[n + 1], ts, NTDS)
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -120,7 +141,6 @@ def rhs(P, tw, tT, mode, y, D, j):
     n, oj, ok, oc, od, os_, odyn = _layout(P)
     w0 = n + 1
     eps = P[EPS]
-    top = int(P[TD0 + TD_MODE])
     tau_above = 0.0
     for i in range(n + 1):
         wi = y[w0 + i]
@@ -131,10 +151,11 @@ def rhs(P, tw, tT, mode, y, D, j):
             D[j, 1 + i] = wi - y[w0 + i + 1]
             tau_above = te
         if i == 0:
-            if top == TOP_SPEED:
+            if TD == td.V_SPEED:
                 D[j, w0] = 0.0
                 continue
-            net += drive_torque(P, TD0, wi, y[2 * n + 2])
+            td.derivatives(P, TD0, y, 2 * n + 2, wi, te, D, j, NTDS)
+            net += drive_torque(P, y, te) - P[C_TOP] * wi
         if i == n:
             if mode == STUCK:
                 D[j, w0 + n] = 0.0
@@ -142,7 +163,6 @@ def rhs(P, tw, tT, mode, y, D, j):
             net -= P[C_BIT] * wi + bit_torque(P, tw, tT, mode, y)
         D[j, w0 + i] = net / P[oj + i]
     D[j, 0] = 0.0 if mode == STUCK else y[w0 + n]
-    D[j, 2 * n + 2] = P[TD0 + TD_W] - y[w0] if top == TOP_PI else 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -150,10 +170,10 @@ def surface_torque(P, y):
     """Driving torque at the top (N·m): the drive's, or in speed mode the reaction that holds ω_0."""
     n, oj, ok, oc, od, os_, odyn = _layout(P)
     w = y[n + 1]
-    if int(P[TD0 + TD_MODE]) != TOP_SPEED:
-        return drive_torque(P, TD0, w, y[2 * n + 2]) + P[TD0 + TD_C] * w
-    te = P[ok] * y[1] + P[oc] * (w - y[n + 2])
-    return te + (P[od] + P[TD0 + TD_C]) * w + wall_torque(P[os_], P[odyn], P[EPS], w)
+    te = top_string_torque(P, y)
+    if TD != td.V_SPEED:
+        return drive_torque(P, y, te)
+    return te + (P[od] + P[C_TOP]) * w + wall_torque(P[os_], P[odyn], P[EPS], w)
 
 
 @njit(cache=True, error_model="numpy")
@@ -173,32 +193,51 @@ def scales(P, tw, tT, w_nom, sc):
     sw = w_nom if w_nom > 0 else max(w_amp, 1e-9)
     for i in range(n + 1):
         sc[n + 1 + i] = sw
-    pi = int(P[TD0 + TD_MODE]) == TOP_PI
-    sc[2 * n + 2] = tr / P[TD0 + TD_KI] if (pi and tr > 0) else 1.0
+    td.scales(P, TD0, tr, sc, 2 * n + 2, NTDS)
     return P[TAU]
 
 
 @njit(cache=True, error_model="numpy")
 def speed_range(P, tw, tT):
-    if int(P[TD0 + TD_MODE]) != TOP_TORQUE:
-        return P[TD0 + TD_W], P[TD0 + TD_W]
-    return 0.0, abs(P[TD0 + TD_T]) / max(P[CSUM], 1e-300)
+    """Speed mode and controllers that integrate the speed error impose the speed; torque mode:
+    T = CSUM Ω + T_dyn(Ω) + Σ T_wall on [0, |T| / CSUM]; a controller of static gains droops: its
+    balance on [0, Ω_ref]."""
+    kind = td.steady_kind(P, TD0)
+    if TD == td.V_SPEED or kind == td.STEADY_IMPOSED:
+        return td.speed(P, TD0), td.speed(P, TD0)
+    if kind == td.STEADY_TORQUE:
+        return 0.0, abs(P[TD0 + td.T_T]) / max(P[CSUM], 1e-300)
+    return 0.0, abs(td.speed(P, TD0))
+
+
+@njit(cache=True, error_model="numpy")
+def _steady_top(P, tw, tT, w):
+    """At steady rotation w: (τ_0, the torque the top node's own losses take, d_0 ω + C_top ω + T_wall,0)."""
+    n, oj, ok, oc, od, os_, odyn = _layout(P)
+    tau = (math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)), w) if w != 0.0 else 0.0) + P[C_BIT] * w
+    for i in range(n, 0, -1):
+        tau += P[od + i] * w + wall_torque(P[os_ + i], P[odyn + i], P[EPS], w)
+    return tau, (P[od] + P[C_TOP]) * w + wall_torque(P[os_], P[odyn], P[EPS], w)
 
 
 @njit(cache=True, error_model="numpy")
 def speed_balance(P, tw, tT, w):
     n, oj, ok, oc, od, os_, odyn = _layout(P)
-    wall = 0.0
-    for i in range(n + 1):
-        wall += wall_torque(P[os_ + i], P[odyn + i], P[EPS], w)
-    return P[TD0 + TD_T] - P[CSUM] * w - dynamic_torque(P, F0, tw, tT, abs(w)) - wall
+    if td.steady_kind(P, TD0) == td.STEADY_TORQUE:
+        wall = 0.0
+        for i in range(n + 1):
+            wall += wall_torque(P[os_ + i], P[odyn + i], P[EPS], w)
+        return td.saturate(P, TD0, P[TD0 + td.T_T]) - P[CSUM] * w - dynamic_torque(P, F0, tw, tT, abs(w)) - wall
+    ts, losses = _steady_top(P, tw, tT, w)
+    ge, gt = td.steady_gains(P, TD0)
+    return td.saturate(P, TD0, ge * (td.speed(P, TD0) - w) + gt * ts) - losses - ts
 
 
 @njit(cache=True, error_model="numpy")
 def fill_steady(P, tw, tT, w, y):
     """Steady rotation at w: every node at w, each element carrying what lies below it."""
     n, oj, ok, oc, od, os_, odyn = _layout(P)
-    for i in range(2 * n + 3):
+    for i in range(2 * n + 2 + NTDS):
         y[i] = 0.0
     for i in range(n + 1):
         y[n + 1 + i] = w
@@ -206,58 +245,43 @@ def fill_steady(P, tw, tT, w, y):
     for i in range(n, 0, -1):
         tau += P[od + i] * w + wall_torque(P[os_ + i], P[odyn + i], P[EPS], w)
         y[i] = tau / P[ok + i - 1]
-    if int(P[TD0 + TD_MODE]) == TOP_PI:
-        top = tau + (P[od] + P[TD0 + TD_C]) * w + wall_torque(P[os_], P[odyn], P[EPS], w)
-        y[2 * n + 2] = top / P[TD0 + TD_KI]
+    if TD != td.V_SPEED:
+        top = tau + (P[od] + P[C_TOP]) * w + wall_torque(P[os_], P[odyn], P[EPS], w)
+        td.fill_steady(P, TD0, y, 2 * n + 2, w, tau, top, NTDS)
 
 
 @njit(cache=True, error_model="numpy")
 def impose(P, y):
-    if int(P[TD0 + TD_MODE]) == TOP_SPEED:
-        y[int(P[NEL]) + 1] = P[TD0 + TD_W]
+    if TD == td.V_SPEED:
+        y[int(P[NEL]) + 1] = td.speed(P, TD0)
 
 
 @njit(cache=True, error_model="numpy")
 def dynamic_states(P, idx):
     n = int(P[NEL])
-    top = int(P[TD0 + TD_MODE])
     m = 0
     for i in range(1, 2 * n + 2):
-        if i == n + 1 and top == TOP_SPEED:
+        if i == n + 1 and TD == td.V_SPEED:
             continue
         idx[m] = i
         m += 1
-    if top == TOP_PI:
-        idx[m] = 2 * n + 2
-        m += 1
+    for i in range(NTDS):
+        if td.active_state(P, TD0, i):
+            idx[m] = 2 * n + 2 + i
+            m += 1
     return m
 
 
-_FUNCTIONS = ("rhs", "stuck_torque", "static_torque", "outputs", "scales", "speed_balance", "speed_range",
-              "fill_steady", "impose", "dynamic_states")
-
-
-@functools.lru_cache(maxsize=None)
-def kernel_module(n: int):
-    """The kernel module of an n-element string: the constants for its size, and the functions above."""
-    mod = types.ModuleType(f"{__name__}_n{n}")
-    mod.NS, mod.NOUT, mod.BIT_ANGLE, mod.BIT_SPEED = 2 * n + 3, NOUT, BIT_ANGLE, 2 * n + 1
-    for name in _FUNCTIONS:
-        setattr(mod, name, globals()[name])
-    text = inspect.getsource(sys.modules[__name__])  # the kernel's part only (Python-side edits keep the cache)
-    text = text[text.index("# ---- scalar parameters"):text.index("# ---------------------------------------------------------"
-                                                                   "--------- declaration")]
-    mod.__kernel_source__ = f"# n = {n}\n# {hashlib.sha256(text.encode()).hexdigest()}\n"
-    sys.modules[mod.__name__] = mod
-    return mod
-
-
-def kernel(record):
-    """The kernel module for a record's element count (see :mod:`.base`)."""
-    return kernel_module(int(record.elements))
-
-
 # ------------------------------------------------------------------ declaration
+def kernel(record):
+    """The kernel compiled for a record: its element count and its top drive's variant
+    (models.top_drive), with only the states it needs (see models.base)."""
+    n, v = int(record.elements), record.drive.variant
+    m = td.VARIANT_STATES[v]
+    return specialise(sys.modules[__name__], f"n{n}_{td.VARIANT_NAMES[v]}",
+                      {"TD": v, "NTDS": m, "NS": 2 * n + 2 + m, "BIT_SPEED": 2 * n + 1, "NORM_STATES": 2 * n + 3})
+
+
 def pack(p: MultiSection, n: int):
     """Kernel parameter vectors (n, NP) and friction table of a record (fields scalar or over points)."""
     ne = int(p.elements)
@@ -272,12 +296,8 @@ def pack(p: MultiSection, n: int):
     P[:, KTOT] = p.series_stiffness
     P[:, JB] = np.sum(p.node_inertia[..., 1:], axis=-1)
     P[:, CSUM] = p.bit_damping + p.top_damping + np.sum(p.mud_damping, axis=-1)
-    P[:, TD0 + TD_MODE] = TOP_MODES[p.top_mode]
-    P[:, TD0 + TD_C] = p.top_damping
-    P[:, TD0 + TD_T] = p.surface_torque
-    P[:, TD0 + TD_W] = p.surface_speed
-    P[:, TD0 + TD_KP] = p.kp
-    P[:, TD0 + TD_KI] = p.ki
+    P[:, C_TOP] = p.top_damping
+    P[:, TD0:TD0 + td.NTD] = p.drive.block(n)
     P[:, F0:F0 + NF], tw, tT = pack_friction(p.friction, n)
     J = np.array(p.node_inertia, dtype=float)
     if p.top_mode == "speed":
@@ -338,10 +358,28 @@ MODEL = register(Model(
     name="multi_section", kernel=kernel, schema=SCHEMA, build=build, pack=pack,
     states=(Variable("bit_angle", "rad", "bit angle"), Variable("twist", "rad", "element twists x_e (top down)"),
             Variable("speed", "rad/s", "node speeds ω_0 (top) … ω_N (bit)"),
-            Variable("speed_error_integral", "rad", "∫(Ω_ref − ω_0) dt (PI mode)")),
+            Variable("speed_error_integral", "rad", "∫(Ω_ref − ω_0) dt (PI mode; top-drive state 1)"),
+            *(Variable(f"controller_state_{i + 2}", "1", f"top-drive controller state {i + 2} (SI)")
+              for i in range(td.NZ - 1)),
+            Variable("motor_torque", "N*m", "motor torque (rate-limited drive)")),
     outputs=(Variable("bit_torque", "N*m", "friction torque on the bit"),
              Variable("surface_torque", "N*m", "driving torque at the top")),
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs, coords=coords,
     choices={"top_drive.mode": tuple(TOP_MODES)}, defaults={"top_drive.mode": "speed"}, lists=("section",),
 ))
-__all__ = ["MODEL", "kernel", "kernel_module", "offsets", "pack"]
+
+
+def top_drive_view(cfg) -> dict:
+    """The top drive as :mod:`stickslip.control` analyses it (see there): the string's first three
+    torsional modes with the top held (bit free, undamped lumped chain), and ζ = J√(Gρ) of the top
+    section (its first element)."""
+    from ..modes import chain_frequencies
+
+    p = cfg.params
+    P, _, _ = pack(p, 1)
+    modes = chain_frequencies(np.ravel(p.stiffness), np.ravel(p.node_inertia), top="fixed", bit="free", n=3)
+    return {"block": P[0, TD0:TD0 + td.NTD], "inertia": float(p.top_inertia), "damping": float(p.top_damping),
+            "impedance": lambda: float(np.ravel(p.impedance)[0]), "modes": tuple(float(f) for f in modes)}
+
+
+__all__ = ["MODEL", "kernel", "offsets", "pack", "top_drive_view"]

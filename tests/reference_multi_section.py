@@ -1,0 +1,105 @@
+"""An independent reference for the multi-section string with a Z-Torque or PI top drive: scipy's
+DOP853, event-driven at the bit, written again from the equations of motion (no kernel or
+``stickslip.system`` function; only parameter values from ``load_config(...).params`` and the config).
+
+Nodes 0 (top) … N (bit), elements e = 0 … N−1 between nodes e and e+1; no wall contact::
+
+    τ_e = k_e x_e + c_e (ω_e − ω_{e+1}),   x_e' = ω_e − ω_{e+1}
+    J_0 ω_0' = T − (C_top + d_0) ω_0 − τ_0
+    J_i ω_i' = τ_{i−1} − τ_i − d_i ω_i                       (0 < i < N)
+    J_N ω_N' = τ_{N−1} − (d_N + C_bit) ω_N − s T_dyn(|ω_N|)   (slipping in direction s; stuck: ω_N = 0)
+
+Top drive (Dwars et al. 2015, as docs/controllers.md states it), with ``e = W − ω_0`` and the measured
+torque ``τ_0``: ``e_m = e − (τ_0 − z_2)/ζ``, ``T_c = kp e_m + ki z_1``, ``T = clip(T_c, ±T_max)``,
+``z_1' = e_m + (T − T_c)/kp`` (back-calculation anti-windup), ``z_2' = (τ_0 − z_2)/τ_f``. A PI is the
+same without the torque feedback (1/ζ = 0). State ``(φ_bit, x_0 … x_{N−1}, ω_0 … ω_N, z_1, z_2)``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.integrate import solve_ivp
+
+import stickslip
+from reference import _friction
+
+
+def _drive(cfg, p):
+    """(kp, ki, 1/ζ, τ_f, T_max) of a pi / z_torque drive, read from the record and the config."""
+    g = p.drive.gains
+    inv_zeta = 1.0 / g["impedance"] if p.top_mode == "z_torque" else 0.0
+    tf = g.get("torque_filter_time", 1.0)
+    return g["kp"], g["ki"], inv_zeta, tf, cfg.get("top_drive.max_torque", math.inf)
+
+
+def make_rhs(cfg):
+    """rhs(s)(t, y) of the string in bit mode s (0 stuck, ±1 slipping), and the stuck bit's torque."""
+    p = cfg.params
+    n = int(p.elements)
+    k, c = np.ravel(p.stiffness), np.ravel(p.structural_damping)
+    J, d = np.ravel(p.node_inertia), np.ravel(p.mud_damping)
+    kp, ki, iz, tf, tmax = _drive(cfg, p)
+    W, Ctop, Cbit = p.surface_speed, p.top_damping, p.bit_damping
+    _, tdyn = _friction(p.friction)
+
+    def rhs_for(s):
+        def rhs(t, y):
+            x, w, z1, z2 = y[1:n + 1], y[n + 1:2 * n + 2], y[2 * n + 2], y[2 * n + 3]
+            tau = k * x + c * (w[:-1] - w[1:])
+            e_m = (W - w[0]) - (tau[0] - z2) * iz
+            tc = kp * e_m + ki * z1
+            T = min(max(tc, -tmax), tmax)
+            dw = np.empty(n + 1)
+            dw[0] = (T - (Ctop + d[0]) * w[0] - tau[0]) / J[0]
+            dw[1:n] = (tau[:-1] - tau[1:] - d[1:n] * w[1:n]) / J[1:n]
+            dw[n] = 0.0 if s == 0 else (tau[-1] - (d[n] + Cbit) * w[n] - s * tdyn(abs(w[n]))) / J[n]
+            dz1 = e_m + ((T - tc) / kp if kp > 0 else 0.0)
+            return np.concatenate([[0.0 if s == 0 else w[n]], w[:-1] - w[1:], dw, [dz1, (tau[0] - z2) / tf]])
+        return rhs
+
+    def hold(y):  # torque the stuck bit holds (ω_N = 0)
+        return k[-1] * y[n] + c[-1] * y[2 * n]
+
+    return rhs_for, hold, n
+
+
+def reference_run(config, t_eval, *, rtol=1e-12):
+    """Event-driven DOP853 run from rest, sampled at ``t_eval``: ``(states (m, 2N+4), bit modes (m,))``."""
+    cfg = stickslip.load_config(config)
+    Ts, _ = _friction(cfg.params.friction)
+    rhs_for, hold, n = make_rhs(cfg)
+    t_eval = np.asarray(t_eval, float)
+    y, t, t_end = np.zeros(2 * n + 4), 0.0, float(t_eval[-1])
+    s = 0 if abs(hold(y)) <= Ts else int(np.sign(hold(y)))
+    scale = max(abs(cfg.params.surface_speed), 1.0)
+    atol = rtol * np.concatenate([[1.0], np.full(n, Ts / float(cfg.params.series_stiffness)),
+                                  np.full(n + 1, scale), [1.0, Ts]])
+    out, modes = [], []
+    while t < t_end:
+        if s == 0:
+            def switch(t, y):
+                return abs(hold(y)) - Ts
+            switch.direction = 1
+        else:
+            def switch(t, y, s=s):
+                return s * y[2 * n + 1]
+            switch.direction = -1
+        switch.terminal = True
+        sol = solve_ivp(rhs_for(s), (t, t_end), y, method="DOP853", rtol=rtol, atol=atol, events=[switch],
+                        dense_output=True)
+        assert sol.status >= 0, sol.message
+        stopped = sol.status == 1
+        t_stop = sol.t_events[0][0] if stopped else sol.t[-1]
+        take = t_eval[(t_eval >= t) & (t_eval <= t_stop)] if not out else t_eval[(t_eval > t) & (t_eval <= t_stop)]
+        out.append(sol.sol(take).T)
+        modes.append(np.full(take.size, s))
+        y = sol.y_events[0][0].copy() if stopped else sol.y[:, -1]
+        if stopped and s == 0:
+            s = int(np.sign(hold(y)))
+        elif stopped:
+            y[2 * n + 1] = 0.0
+            s = 0 if abs(hold(y)) <= Ts else int(np.sign(hold(y)))
+        t = t_stop
+    return np.concatenate(out), np.concatenate(modes)
