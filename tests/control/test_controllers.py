@@ -228,3 +228,117 @@ def test_cli_controller(tmp_path, capsys):
     assert png.stat().st_size > 10_000
     assert main(["controller", str(FULL), "--set", "top_drive.max_torque=1"]) == 2
     assert "top_drive.max_torque:" in capsys.readouterr().err
+
+
+# ------------------------------------------------------------------ the multi-section string (issue 9)
+WELL_MS = EXAMPLES / "aarsnes_shor_well_a.toml"
+
+
+def small_well(elements=3, **changes):
+    """The shipped multi-section Aarsnes–Shor well cut into a few elements (one compiled engine per
+    element count and drive variant)."""
+    import tomllib
+
+    with open(WELL_MS, "rb") as fh:
+        d = tomllib.load(fh)
+    d["discretization"] = {"elements": elements}
+    return ss.load_config(d).replace(changes) if changes else ss.load_config(d)
+
+
+def top_section_impedance(cfg):
+    od, id_ = cfg.get("section[0].outer_diameter"), cfg.get("section[0].inner_diameter")
+    return math.pi / 32 * (od**4 - id_**4) * math.sqrt(cfg.get("section[0].shear_modulus") * cfg.get("section[0].density"))
+
+
+def test_multi_section_soft_torque_minimum_of_R_is_the_strings_first_mode():
+    """On the shipped well (101 elements): ζ of the top section, ω1 of the string (top held; its 200
+    kg·m² bit inertia lowers the bare string's 0.226-Hz fundamental), the SoftTorque R minimum there."""
+    cfg = ss.load_config(WELL_MS)
+    f1 = float(ss.natural_frequencies(cfg, n=1, top="fixed")[0])
+    bare = float(ss.natural_frequencies(cfg.replace({"bit.inertia": 0.0}), n=1, top="fixed")[0])
+    assert bare == pytest.approx(0.226, abs=1e-3) and f1 < bare
+    R0 = ss.reflection_coefficient(cfg, [f1])
+    assert R0.attrs["impedance"] == pytest.approx(top_section_impedance(cfg), rel=1e-14)
+    assert R0.attrs["first_modes"][0] == pytest.approx(f1, rel=1e-12)
+    tuned = ss.tune(cfg, "soft_torque")
+    assert tuned["top_drive.kp"] == pytest.approx(top_section_impedance(cfg), rel=1e-12)  # damping.top = 0
+    assert tuned["top_drive.ki"] == pytest.approx(2900.0 * (2 * math.pi * f1) ** 2, rel=1e-12)
+    soft = cfg.replace(tuned)
+    res = minimize_scalar(lambda lf: float(ss.reflection_coefficient(soft, [math.exp(lf)])[0]),
+                          bracket=(math.log(f1 / 2), math.log(f1 * 2)), tol=1e-10)
+    assert math.exp(res.x) == pytest.approx(f1, rel=1e-4)
+    assert float(ss.reflection_coefficient(soft, [f1])[0]) < 1e-9
+    assert soft.params.kp == tuned["top_drive.kp"] and soft.params.drive.mode == "soft_torque"
+    # the stiff PI reflects (R > 0.95 at f1), Z-Torque absorbs from f1/2 to 2 f1
+    f = np.array([f1 / 2, f1, 2 * f1])
+    assert np.all(ss.reflection_coefficient(cfg.replace(ss.tune(cfg, "stiff")), f).values > 0.95)
+    assert np.all(ss.reflection_coefficient(cfg.replace(ss.tune(cfg, "z_torque")), f).values < 0.1)
+
+
+def z_torque_matrix(p, w):
+    """The N-element string + Z-Torque drive linearised about steady rotation at w, by hand:
+    states (x_0 … x_{N−1}, ω_0 … ω_N, z_1, z_2). Wall contact slides at w ≫ ε (no slope)."""
+    n = int(p.elements)
+    k, c, J, d = (np.ravel(a) for a in (p.stiffness, p.structural_damping, p.node_inertia, p.mud_damping))
+    g = p.drive.gains
+    kp, ki, zeta, tf = g["kp"], g["ki"], g["impedance"], g["torque_filter_time"]
+    f = p.friction
+    dT = -f.wob * f.radius * (f.static_coefficient - f.dynamic_coefficient) * f.decay * math.exp(-f.decay * w)
+    M = np.zeros((2 * n + 3, 2 * n + 3))
+    X, W, Z1, Z2 = 0, n, 2 * n + 1, 2 * n + 2
+    tau = np.zeros((n, 2 * n + 3))  # τ_e as rows over the states
+    for e in range(n):
+        tau[e, X + e] = k[e]
+        tau[e, W + e] += c[e]
+        tau[e, W + e + 1] -= c[e]
+        M[X + e, W + e], M[X + e, W + e + 1] = 1.0, -1.0
+    e_m = -np.eye(2 * n + 3)[W] - (tau[0] - np.eye(2 * n + 3)[Z2]) / zeta
+    M[W] = (kp * e_m + ki * np.eye(2 * n + 3)[Z1] - (p.top_damping + d[0]) * np.eye(2 * n + 3)[W] - tau[0]) / J[0]
+    for i in range(1, n + 1):
+        M[W + i] = tau[i - 1] - d[i] * np.eye(2 * n + 3)[W + i]
+        if i < n:
+            M[W + i] -= tau[i]
+        else:
+            M[W + i, W + n] -= p.bit_damping + dT
+        M[W + i] /= J[i]
+    M[Z1] = e_m
+    M[Z2] = (tau[0] - np.eye(2 * n + 3)[Z2]) / tf
+    return M
+
+
+@pytest.mark.parametrize("rpm", [40.0, 80.0])
+def test_multi_section_z_torque_eigenvalues_match_the_hand_linearisation(rpm):
+    cfg = small_well(**{"top_drive.speed": f"{rpm} rpm"})
+    cfg = cfg.replace(ss.tune(cfg, "z_torque"))
+    out = ss.linear_stability(cfg)
+    w = rpm * math.pi / 30
+    assert out["bit_speed"] == pytest.approx(w, rel=1e-14)
+    ref = np.linalg.eigvals(z_torque_matrix(cfg.params, w))
+    got = out["eigenvalues"]
+    assert got.shape == ref.shape == (9,)
+    key = lambda z: (round(z.real, 6), round(z.imag, 6))  # noqa: E731
+    for a, b in zip(sorted(got, key=key), sorted(ref, key=key)):
+        assert abs(a - b) <= 1e-6 * max(abs(b), 1.0)
+    assert out["stable"] == (lead(ref) < 0)
+
+
+def late_swing(ds, after):
+    """Bit-speed swing (max − min) over its mean after ``after`` seconds, and the stuck samples there."""
+    late = ds.time.values >= after
+    w = ds.bit_speed.values[late]
+    assert late.sum() > 100
+    return np.ptp(w) / abs(w.mean()), int(ds.stuck.values[late].sum()), w.mean()
+
+
+def test_multi_section_comparison_z_torque_against_the_stiff_pi():
+    """Issue 10's comparison on the multi-section well (3 elements, 60 rpm, 60 kN, wall contact, from
+    rest, 300 s): under the paper's stiff field PI the bit keeps sticking (swing > 100 % of the mean after
+    the first 150 s); Z-Torque, after a long start-up (it winds the string up softly against the wall
+    friction), holds the bit at 60 rpm with a swing below 5 % of its mean, never stuck."""
+    base = small_well(**{"simulation.duration": 300.0})
+    swing, stuck, _ = late_swing(ss.simulate(base), 150.0)  # kp 38 kN·m·s/rad, ki 100 kN·m/rad
+    assert swing > 1.0 and stuck > 0
+    z = ss.simulate(base.replace(ss.tune(base, "z_torque")))
+    swing, stuck, mean = late_swing(z, 150.0)
+    assert swing < 0.05 and stuck == 0
+    assert mean == pytest.approx(2 * math.pi, rel=1e-3)  # 60 rpm

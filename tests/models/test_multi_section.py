@@ -237,3 +237,68 @@ def test_wall_contact_regularisation_error_against_the_exact_bit_events():
     errors = np.array(errors)
     assert np.all(errors[1] < 3e-3), errors  # the default ε = 0.01 rad/s: 0.16 % period, 0.18 % peak
     assert np.all(errors[1] < errors[0]), errors  # and smaller with a smaller ε
+
+
+# ------------------------------------------------------------------ the shared top drive (issue 10)
+def small_well(elements=3, contact=True, **sim):
+    """The shipped Aarsnes–Shor well (examples/aarsnes_shor_well_a.toml) cut into a few elements."""
+    import tomllib
+
+    from conftest import EXAMPLES
+
+    with open(EXAMPLES / "aarsnes_shor_well_a.toml", "rb") as fh:
+        d = tomllib.load(fh)
+    d["discretization"] = {"elements": elements}
+    if not contact:
+        del d["contact"]
+    d["simulation"].update(sim)
+    return ss.load_config(d)
+
+
+def test_state_layout_follows_the_top_drive_variant():
+    """NS = 2N + 2 + NTDS: no drive state in speed and torque mode, the PI integral, or the full block."""
+    from stickslip.models import multi_section as msm
+    from stickslip.models import top_drive as td
+
+    base = small_well()
+    n = 3
+    for changes, ntds in (({"top_drive.mode": "speed"}, 0), ({"top_drive.mode": "torque"}, 0),
+                          ({"top_drive.mode": "pi"}, 1), ({"top_drive.mode": "soft_torque"}, 1),
+                          ({"top_drive.mode": "z_torque"}, td.NSTATES),
+                          ({"top_drive.mode": "pi", "top_drive.max_torque_rate": "50 kN*m/s"}, td.NSTATES)):
+        k = msm.kernel(base.replace(changes).params)
+        assert (k.NS, k.NTDS, k.BIT_SPEED, k.NORM_STATES) == (2 * n + 2 + ntds, ntds, 2 * n + 1, 2 * n + 3), changes
+
+
+def test_z_torque_drive_with_saturation_matches_the_dop853_reference():
+    """Z-Torque (tuned from the string) saturating at 12 kN·m, bit stick-slipping from rest: the kernel
+    against the independent event-driven DOP853 integration of the same equations."""
+    from reference_multi_section import reference_run
+
+    base = small_well(contact=False, duration="20 s", output_step="0.05 s", rtol=1e-10)
+    cfg = base.replace({**ss.tune(base, "z_torque"), "top_drive.max_torque": "12 kN*m"})
+    ds = ss.simulate(cfg)
+    t = ds.time.values
+    Y, modes = reference_run(cfg, t)
+    n = 3
+    assert Y.shape == (t.size, 2 * n + 4)
+    assert (modes == 0).any() and (modes != 0).any()  # it sticks and slips
+    assert np.nanmax(ds.surface_torque.values) == pytest.approx(12e3, rel=1e-12)  # the limit is reached
+    scale = float(np.max(np.abs(Y[:, n + 1:2 * n + 2])))
+    np.testing.assert_allclose(ds.string_speed.values, Y[:, n + 1:2 * n + 2], atol=1e-6 * scale)
+    twist = Y[:, 1:n + 1].sum(axis=1)
+    np.testing.assert_allclose(ds.twist.values, twist, atol=1e-6 * np.max(np.abs(twist)))
+    assert np.mean(ds.stuck.values == (modes == 0)) > 0.995
+
+
+def test_pi_run_is_the_same_in_the_full_variant_as_a_linear_controller():
+    """A PI realised as the "linear" transfer function kp + ki/s runs in the full 7-state drive block;
+    the PI mode in its one-state variant: the same run (the error norm averages over 2N + 3 states)."""
+    base = small_well(duration="40 s")
+    p = base.params
+    pi = ss.simulate(base)
+    lin = ss.simulate(base.replace({"top_drive.mode": "linear", "top_drive.speed_numerator": [p.kp, p.ki],
+                                    "top_drive.speed_denominator": [1.0, 0.0]}))
+    assert pi.time.size == lin.time.size
+    for var in ("bit_speed", "top_speed", "surface_torque", "string_speed"):
+        np.testing.assert_allclose(lin[var].values, pi[var].values, rtol=0, atol=1e-9 * float(np.abs(pi[var]).max()))
