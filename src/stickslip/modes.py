@@ -66,14 +66,19 @@ def _two_dof(p, top, bit, n):
 def _resolve_top(p, top):
     if top != "drive":
         return top
-    return {"speed": "fixed", "torque": "free", "pi": "drive"}[p.top_mode]
+    resolved = {"speed": "fixed", "torque": "free", "pi": "drive", "soft_torque": "drive"}.get(p.top_mode)
+    if resolved is None:
+        raise ConfigError("top", f"top = 'drive' is defined for the speed, torque, pi and soft_torque modes, not "
+                                 f"{p.top_mode!r}: use 'fixed' or 'free' (stickslip.linear_stability has the "
+                                 "controller's modes)")
+    return resolved
 
 
 def natural_frequencies(config, n=3, top="fixed", bit="free"):
     """The lowest ``n`` natural frequencies (Hz) of a config's string, ascending (numpy array).
 
     ``top="fixed"`` is ideal speed control; ``"free"`` a free top-drive inertia; ``"drive"`` the top
-    drive with its controller (speed mode: fixed; torque mode: free; PI: the integral gain ki as a
+    drive with its controller (speed mode: fixed; torque mode: free; PI and SoftTorque: the integral gain ki as a
     torsional spring to the ground, the proportional gain being a damper). ``bit="free"`` (off or
     on bottom, sliding) or ``"fixed"`` (stuck). The 2-DOF string returns its closed form; rigid-body
     modes are left out, so fewer than ``n`` may come back.

@@ -342,3 +342,17 @@ def test_multi_section_comparison_z_torque_against_the_stiff_pi():
     swing, stuck, mean = late_swing(z, 150.0)
     assert swing < 0.05 and stuck == 0
     assert mean == pytest.approx(2 * math.pi, rel=1e-3)  # 60 rpm
+
+
+def test_cli_controller_on_the_multi_section_well(tmp_path, capsys):
+    from stickslip.cli import main
+
+    cfg = small_well()
+    path = tmp_path / "well3.toml"
+    path.write_text(cfg.to_toml())
+    assert main(["controller", str(path)]) == 0
+    out = capsys.readouterr().out
+    f = ss.natural_frequencies(cfg, n=3, top="fixed")
+    assert "impedance ζ       498.256 N·m·s/rad" in out and "tuning z_torque" in out
+    assert "first modes       " + ", ".join(f"{x:.4g} Hz" for x in f) in out
+    assert "60 rpm, stable" in out

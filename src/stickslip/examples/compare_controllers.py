@@ -6,7 +6,9 @@ stick-slip region under each controller with its area.
 
 The three drives are the config's own top drive replaced by ``stickslip.tune(config, method)``
 for method = "stiff", "soft_torque", "z_torque". Writes DIR/controllers_timeseries.png,
-DIR/controllers_reflection.png, DIR/controllers_maps.png and prints a table (also DIR/controllers_table.md).
+DIR/controllers_reflection.png, DIR/controllers_maps.png and prints a table (also DIR/controllers_table.md);
+``--prefix NAME`` replaces "controllers" in those names (e.g. ``--prefix controllers_well`` for the
+multi-section well, examples/aarsnes_shor_well_a.toml).
 """
 
 from __future__ import annotations
@@ -82,6 +84,7 @@ def main(argv=None):
     ap.add_argument("--out", default="docs/figures")
     ap.add_argument("--rpm", default="20:200:19", help="START:STOP:NUM in rpm")
     ap.add_argument("--wob", default="20:200:10", help="START:STOP:NUM in kN")
+    ap.add_argument("--prefix", default="controllers", help="file names' prefix")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
@@ -89,13 +92,13 @@ def main(argv=None):
     cfgs = configs(base)
     from stickslip.plotting.controllers import plot_reflection
 
-    plot_reflection(list(cfgs.values()), out / "controllers_reflection.png", labels=list(METHODS.values()))
-    rows = time_series(cfgs, out / "controllers_timeseries.png")
+    plot_reflection(list(cfgs.values()), out / f"{args.prefix}_reflection.png", labels=list(METHODS.values()))
+    rows = time_series(cfgs, out / f"{args.prefix}_timeseries.png")
     a, b, n = args.rpm.split(":")
     rpm = f"{a}rpm:{b}rpm:{n}"
     a, b, n = args.wob.split(":")
     wob = f"{a}kN:{b}kN:{n}"
-    areas = maps(cfgs, rpm, wob, out / "controllers_maps.png")
+    areas = maps(cfgs, rpm, wob, out / f"{args.prefix}_maps.png")
     f1 = ss.reflection_coefficient(base, [1.0]).attrs["first_modes"][0]
     lines = ["| controller | settings | R(f1) | regime | severity | swing (2nd half) | stick-slip area (rpm·kN) |",
              "|---|---|---:|---|---:|---:|---:|"]
@@ -107,7 +110,7 @@ def main(argv=None):
                      f"{100 * rows[m]['swing_late']:.3g} % | {areas[m]['area']:.4g} ({areas[m]['cells']}/{areas[m]['of']}) |")
     text = "\n".join(lines)
     print(text)
-    (out / "controllers_table.md").write_text(text + "\n")
+    (out / f"{args.prefix}_table.md").write_text(text + "\n")
 
 
 if __name__ == "__main__":
