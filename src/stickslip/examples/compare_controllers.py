@@ -3,6 +3,7 @@
 stick-slip region under each controller with its area.
 
     python examples/compare_controllers.py [CONFIG] [--out DIR] [--rpm 20:200:19] [--wob 20:200:10]
+                                           [--prefix controllers] [--duration SECONDS]
 
 The three drives are the config's own top drive replaced by ``stickslip.tune(config, method)``
 for method = "stiff", "soft_torque", "z_torque". Writes DIR/controllers_timeseries.png,
@@ -85,10 +86,14 @@ def main(argv=None):
     ap.add_argument("--rpm", default="20:200:19", help="START:STOP:NUM in rpm")
     ap.add_argument("--wob", default="20:200:10", help="START:STOP:NUM in kN")
     ap.add_argument("--prefix", default="controllers", help="file names' prefix")
+    ap.add_argument("--duration", type=float, help="simulation.duration (s) of the maps and the severities "
+                                                   "(default: the config's)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     base = ss.load_config(args.config)
+    if args.duration:
+        base = base.replace({"simulation.duration": args.duration})
     cfgs = configs(base)
     from stickslip.plotting.controllers import plot_reflection
 
