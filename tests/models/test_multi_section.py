@@ -302,3 +302,14 @@ def test_pi_run_is_the_same_in_the_full_variant_as_a_linear_controller():
     assert pi.time.size == lin.time.size
     for var in ("bit_speed", "top_speed", "surface_torque", "string_speed"):
         np.testing.assert_allclose(lin[var].values, pi[var].values, rtol=0, atol=1e-9 * float(np.abs(pi[var]).max()))
+
+
+def test_rate_limited_drive_bounds_the_surface_torque_slew():
+    """max_torque_rate on the multi-section string: the motor torque (the surface torque output) never
+    slews faster than the limit (to the run's tolerance), and the run stays finite."""
+    cfg = small_well(duration="60 s", output_step="0.01 s", rtol=1e-8).replace({"top_drive.max_torque_rate": "2 kN*m/s"})
+    ds = ss.simulate(cfg)
+    rate = np.diff(ds.surface_torque.values) / np.diff(ds.time.values)
+    assert np.max(np.abs(rate)) <= 2000.0 * (1 + 1e-6)
+    assert np.max(np.abs(rate)) >= 2000.0 * (1 - 1e-6)  # and the limit is reached
+    assert np.all(np.isfinite(ds.string_speed.values))
