@@ -125,6 +125,32 @@ def test_ctrl_c_before_any_block_leaves_nothing(tmp_path, capsys, monkeypatch):
     assert _rc(capsys, BIF + ["-o", out])[0] == 0  # starts afresh, no --resume needed
 
 
+def test_ctrl_c_swallowed_inside_a_block_still_stops_after_it(tmp_path, capsys, monkeypatch):
+    """A Ctrl-C that lands where Python swallows the KeyboardInterrupt (numba's compiler runs object
+    destructors, which print "Exception ignored") is remembered: the sweep stops after the block
+    that is running, with that block saved (a fresh clone's kill test met this)."""
+    import signal
+
+    import stickslip.sweep.execute as ex
+
+    real, calls = ex.run_block, []
+
+    def swallowing(*a, **k):
+        calls.append(1)
+        if len(calls) == 2:
+            try:
+                signal.raise_signal(signal.SIGINT)  # as a destructor would: caught and dropped
+            except KeyboardInterrupt:
+                pass
+        return real(*a, **k)
+
+    monkeypatch.setattr(ex, "run_block", swallowing)
+    out = tmp_path / "b.nc"
+    rc, _, err = _rc(capsys, BIF + ["-o", out])
+    assert rc == 130 and len(calls) == 2
+    assert "4 finished points are saved" in err and "--resume" in err
+
+
 def test_ctrl_c_of_a_single_run(capsys, monkeypatch):
     def interrupted(cfg):
         raise KeyboardInterrupt

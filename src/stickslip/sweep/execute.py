@@ -7,7 +7,10 @@ runner (:func:`.runner.run_block` → :func:`.runner.run_points`).
 
 from __future__ import annotations
 
+import contextlib
+import signal
 import sys
+import threading
 
 import numpy as np
 
@@ -56,15 +59,41 @@ def execute_blocks(cfg, blocks, changes_of, *, initial="rest", spec=None, store=
 
             run_blocks_dask(scheduler, cfg, blocks, todo, changes_of, done, on_result, initial=initial)
         else:
-            for bid in todo:
-                block = blocks[bid]
-                prev = None if block["after"] is None else blocks[block["after"]]
-                res = run_block(cfg, changes_of(block), block, prev, done.get(prev["id"]) if prev else None,
-                                initial=initial)
-                on_result(bid, res)
+            with _interrupts_kept() as interrupted:
+                for bid in todo:
+                    block = blocks[bid]
+                    prev = None if block["after"] is None else blocks[block["after"]]
+                    res = run_block(cfg, changes_of(block), block, prev, done.get(prev["id"]) if prev else None,
+                                    initial=initial)
+                    on_result(bid, res)
+                    if interrupted:
+                        raise KeyboardInterrupt
     finally:
         bar.close()
     return done
+
+
+@contextlib.contextmanager
+def _interrupts_kept():
+    """Ctrl-C during the block loop raises KeyboardInterrupt as usual, and is also remembered: one
+    that lands where Python swallows exceptions (a destructor run by numba's compiler prints
+    "Exception ignored" and goes on) still stops the sweep after the block that is running, with its
+    result saved. Only in the main thread, and only over Python's default handler."""
+    interrupted = []
+    if threading.current_thread() is not threading.main_thread() or \
+            signal.getsignal(signal.SIGINT) is not signal.default_int_handler:
+        yield interrupted
+        return
+
+    def handler(signum, frame):
+        interrupted.append(signum)
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGINT, handler)
+    try:
+        yield interrupted
+    finally:
+        signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 def assemble(blocks, done, n) -> dict:
