@@ -320,9 +320,8 @@ def pack(p: DrillString, n: int):
 def kernel(record):
     """The kernel compiled for a record's top drive: its variant (models.top_drive), with only the
     states it needs (see models.base)."""
-    v = (record.drive or _legacy(record)).variant
-    return specialise(sys.modules[__name__], td.VARIANT_NAMES[v],
-                      {"TD": v, "NTDS": td.VARIANT_STATES[v], "NS": Z0 + td.VARIANT_STATES[v]})
+    tag, constants = (record.drive or _legacy(record)).kernel_constants(Z0)
+    return specialise(sys.modules[__name__], tag, constants)
 
 
 def _legacy(p: DrillString):

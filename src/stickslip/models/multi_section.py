@@ -276,10 +276,10 @@ def dynamic_states(P, idx):
 def kernel(record):
     """The kernel compiled for a record: its element count and its top drive's variant
     (models.top_drive), with only the states it needs (see models.base)."""
-    n, v = int(record.elements), record.drive.variant
-    m = td.VARIANT_STATES[v]
-    return specialise(sys.modules[__name__], f"n{n}_{td.VARIANT_NAMES[v]}",
-                      {"TD": v, "NTDS": m, "NS": 2 * n + 2 + m, "BIT_SPEED": 2 * n + 1, "NORM_STATES": 2 * n + 3})
+    n = int(record.elements)
+    tag, constants = record.drive.kernel_constants(2 * n + 2)
+    return specialise(sys.modules[__name__], f"n{n}_{tag}",
+                      {**constants, "BIT_SPEED": 2 * n + 1, "NORM_STATES": 2 * n + 3})
 
 
 def pack(p: MultiSection, n: int):

@@ -271,6 +271,14 @@ class TopDrive:
             return V_PI
         return V_FULL
 
+    def kernel_constants(self, first_state: int):
+        """``(tag, constants)`` of the model kernel compiled for this drive
+        (:func:`stickslip._kernel.build.specialise`): the variant ``TD``, its ``NTDS`` states, and
+        ``NS`` when the drive's states come last, from index ``first_state``."""
+        v = self.variant
+        m = VARIANT_STATES[v]
+        return VARIANT_NAMES[v], {"TD": v, "NTDS": m, "NS": first_state + m}
+
 
 def _canonical(num, den, key):
     """(A, B, C, D) of N(s)/D(s) in controllable canonical form (scipy.signal.tf2ss's)."""
