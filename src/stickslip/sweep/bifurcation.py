@@ -169,8 +169,9 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
                         seed[pos] = "stable"
                 block["seed"] = seed
 
+    toml = cfg.to_toml()
     spec = {
-        "kind": kind, "engine": __version__, "config": cfg.to_toml(),
+        "kind": kind, "engine": __version__, "config": toml,
         "axes": [[k, [float(x) for x in v]] for k, v in zip(keys, values)],
         "initial": initial, "along": keys[along] if chains is not None else None, "block_size": block_size,
         "first": [first_of[b] for b in branches] if chains is not None else None,
@@ -191,20 +192,22 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
         if units:
             attrs["units"] = units
         data[k] = (["branch"] + dims, arr, attrs) if initial == "both" else (dims, arr[0], attrs)
+    if initial == "both":
+        up, down = ({k: data[k][1][b] for k in ("status", "regime", "bit_speed_mean", "bit_speed_max")}
+                    for b in (0, 1))
+        data["bistable"] = (dims, bistable_mask(up, down),
+                            {"long_name": "up and down branches differ (coexisting steady states)"})
     coords = {}
     for k, v, dim in axes:
         coords[k] = (k, v, {"units": key_units(dim), "long_name": KEY_NAMES.get(k, k), "dimension": dim})
     if initial == "both":
         coords["branch"] = ("branch", np.array(branches), {"long_name": "continuation direction of the swept key"})
     ds = xr.Dataset(data, coords=coords)
-    if initial == "both":
-        ds["bistable"] = (dims, bistable_mask(ds),
-                          {"long_name": "up and down branches differ (coexisting steady states)"})
     status = ds["status"].values
     ds.attrs.update({
         "title": f"stickslip {kind}: {' x '.join(keys)}",
         "model": cfg.model,
-        "config": cfg.to_toml(),
+        "config": toml,
         "swept_keys": " ".join(keys),
         "initial": initial,
         "continuation_key": keys[along] if chains is not None else "",
@@ -230,22 +233,16 @@ def grid_sweep(config, axes, initial="rest", *, along=0, block_size=None, max_ti
     return ds
 
 
-def bistable_mask(ds, rtol=0.01):
+def bistable_mask(up, down, rtol=0.01):
     """Where the up and down branches differ: other regimes, or peak bit speeds more than ``rtol``
     (of the mean speed) apart. Only where both branches converged (a point still on its way is not
-    evidence of a second state). A boolean array over the grid (numpy: xarray's alignment costs
-    more than the sweep of a small grid)."""
-    i, j = list(ds["branch"].values).index("up"), list(ds["branch"].values).index("down")
-    axis = ds["status"].dims.index("branch")
-
-    def pair(name):
-        v = ds[name].values
-        return np.take(v, i, axis=axis), np.take(v, j, axis=axis)
-
-    (su, sd), (gu, gd), (mu, md), (pu, pd) = (pair(k) for k in ("status", "regime", "bit_speed_mean", "bit_speed_max"))
-    ok = (su == "converged") & (sd == "converged")
+    evidence of a second state). ``up``, ``down``: the branches' ``status``, ``regime``,
+    ``bit_speed_mean`` and ``bit_speed_max`` arrays over the grid; a boolean array over the grid."""
+    ok = (up["status"] == "converged") & (down["status"] == "converged")
     with np.errstate(invalid="ignore"):
-        differ = (gu != gd) | (np.abs(pu - pd) > rtol * np.maximum(np.abs(mu), np.abs(md)))
+        gap = np.abs(up["bit_speed_max"] - down["bit_speed_max"])
+        differ = (up["regime"] != down["regime"]) | \
+            (gap > rtol * np.maximum(np.abs(up["bit_speed_mean"]), np.abs(down["bit_speed_mean"])))
     return ok & differ
 
 

@@ -16,7 +16,7 @@ import numpy as np
 
 __all__ = ["n_threads", "run_chunked"]
 
-#: points (or chains) per task
+#: fewest points (or chains) per task
 CHUNK = 16
 
 
@@ -39,7 +39,7 @@ def run_chunked(kernel, inputs, out, *, shared=(), chunk=CHUNK):
     n = out.shape[0]
     if n == 0:
         return out
-    cuts = [(a, min(a + chunk, n)) for a in range(0, n, chunk)]
+    cuts = _cuts(n, chunk, n_threads())
 
     def task(ab):
         # every array a chunk's kernel sees is its own copy: numba reference-counts arrays with
@@ -50,12 +50,26 @@ def run_chunked(kernel, inputs, out, *, shared=(), chunk=CHUNK):
         kernel(*(x[a:b].copy() for x in before), *(x.copy() for x in shared), *(x[a:b].copy() for x in after), o)
         out[a:b] = o
 
-    if min(n_threads(), len(cuts)) <= 1:
+    if len(cuts) <= 1:
         for ab in cuts:
             task(ab)
         return out
     list(_pool().map(task, cuts))
     return out
+
+
+def _cuts(n, chunk, workers):
+    """Guided scheduling: each task takes ``1 / (2 workers)`` of the points still left, at least
+    ``chunk`` (few large tasks first, small ones at the end to even out the threads' finish; a task
+    costs ~50 µs of Python and copies). One task for one worker."""
+    if workers <= 1:
+        return [(0, n)]
+    cuts, a = [], 0
+    while a < n:
+        b = min(n, a + max(chunk, -(-(n - a) // (2 * workers))))
+        cuts.append((a, b))
+        a = b
+    return cuts
 
 
 _POOL: list = []  # [(threads, executor)]: one pool per process, started once (a thread start costs ~1 ms)
