@@ -383,3 +383,40 @@ def test_cli_controller_on_the_multi_section_well(tmp_path, capsys):
     assert "impedance ζ       498.256 N·m·s/rad" in out and "tuning z_torque" in out
     assert "first modes       " + ", ".join(f"{x:.4g} Hz" for x in f) in out
     assert "60 rpm, stable" in out
+
+
+def test_shipped_well_stiff_pi_stick_slips_with_severity_above_one():
+    """Issue 10 on the shipped 101-element well (60 rpm, 60 kN, 300 s from rest): under the stiff PI
+    (``tune(…, "stiff")``) the bit sticks every cycle; its stick-slip is irregular (wall contact), so
+    the run is summarised over its last whole cycles, breakaway to breakaway: severity above 1."""
+    base = ss.load_config(WELL_MS).replace({"simulation.duration": 300.0})
+    ds = ss.simulate(base.replace(ss.tune(base, "stiff")))
+    m = ss.metrics(ds)
+    assert m["regime"] == "stick-slip" and m["severity"] > 1.0
+    assert m["bit_speed_min"] == 0.0 and m["stick_fraction"] > 0.05
+    win = ds.time.values >= ds.attrs["steady_start"]
+    assert ds.attrs["steady_start"] < 300.0 - 3 * m["period"]  # several cycles, not one slip phase
+    assert ds.bit_speed.values[win].max() <= m["bit_speed_max"] <= ds.bit_speed.values[win].max() * (1 + 1e-3)
+
+
+@pytest.mark.parametrize("mode", ["pi", "z_torque"])
+def test_multi_section_drive_limited_below_the_bits_break_off_stays_stuck(mode):
+    """Saturation on the multi-section well (3 elements, wall contact, 10 rpm): a motor limit of 40 %
+    of the bit's static torque never breaks the bit free; the run is "stuck" with the bit exactly at
+    rest, never NaN. (The limit is set against the bit's static torque alone: the regularised wall
+    contact creeps under any load, so torque held by the wall reaches the bit in time.) The same
+    drive limited at 1.5 × the whole break-off torque (bit and wall) breaks free."""
+    cfg = small_well(**{"top_drive.speed": "10 rpm", "simulation.duration": 120.0})
+    cfg = cfg.replace(ss.tune(cfg, "stiff" if mode == "pi" else mode))
+    p = cfg.params
+    Ts = p.friction.static_torque
+    ds = ss.simulate(cfg.replace({"top_drive.max_torque": 0.4 * Ts}))
+    m = ss.metrics(ds)
+    assert m["regime"] == "stuck" and ds.attrs["status"] in ("converged", "not converged")
+    assert np.all(np.isfinite(ds.bit_speed.values)) and np.all(ds.bit_speed.values == 0.0)
+    assert m["bit_speed_mean"] == 0.0 and m["bit_speed_max"] == 0.0
+    assert np.nanmax(np.abs(ds.surface_torque.values)) <= 0.4 * Ts * (1 + 1e-6)
+    wall = float(np.sum(p.wall_static))  # the wall's break-off torque, node by node
+    assert wall > Ts
+    free = ss.simulate(cfg.replace({"top_drive.max_torque": 1.5 * (Ts + wall), "simulation.duration": 300.0}))
+    assert np.any(free.bit_speed.values > 0.0)

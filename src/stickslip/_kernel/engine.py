@@ -700,8 +700,39 @@ def _runs_away(sec_t, sec_y, nsec, y, dy, t, sc):
 
 
 @njit(cache=True, error_model="numpy")
-def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, y, dy, t, res):
-    """Best estimate over the last returns to the section when no steady state was recognised.
+def _stick_cycles(ba, nbreak, t, res):
+    """Metrics over the last whole stick-slip cycles, breakaway to breakaway (up to ``NB // 2`` of
+    them, the first breakaway from rest left out), if the bit is still sticking at ``t``: its last
+    breakaway within two mean periods. Returns False (``res`` untouched) otherwise.
+
+    For a run still in irregular stick-slip at its end: the Poincaré ring then may hold only the
+    last ripples of one slip phase (a long string's higher modes put many maxima into each cycle).
+    """
+    m = min(nbreak - 2, NB // 2)
+    if m < 2:
+        return False
+    cur = (nbreak - 1) % NB
+    old = (nbreak - 1 - m) % NB
+    span = ba[cur, 0] - ba[old, 0]
+    if not (span > 0.0 and t - ba[cur, 0] <= 2.0 * span / m):
+        return False
+    mx = -np.inf
+    for q in range(m):
+        mx = max(mx, ba[(nbreak - 1 - q) % NB, 3])
+    res[R_REGIME] = RG_STICK_SLIP
+    res[R_PERIOD] = span / m
+    res[R_MAX] = mx
+    res[R_MIN] = 0.0
+    res[R_MEAN] = (ba[cur, 1] - ba[old, 1]) / span
+    res[R_STICK] = (ba[cur, 2] - ba[old, 2]) / span
+    res[R_TSTEADY] = ba[old, 0]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, ba, nbreak, mode, y, dy, t, res):
+    """Best estimate when no steady state was recognised: over the last whole stick-slip cycles
+    while the bit still sticks (:func:`_stick_cycles`), else over the last returns to the section.
 
     With fewer than two returns the run is still in its transient, runs away, or sits at an
     equilibrium: a stable one it has not settled on for long enough is reported steady; an unstable
@@ -713,6 +744,8 @@ def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, 
         if not stable:
             _set_steady(res, y[BIT_SPEED], t, RG_UNKNOWN)
             return ST_RUNAWAY
+    if _stick_cycles(ba, nbreak, t, res):
+        return ST_NOT_CONVERGED
     if nsec >= 2:
         m = min(nsec, NB // 2) - 1
         _cycle_summary(sec_t, sec_y, sec_aux, nsec, m, m, res)
@@ -802,6 +835,9 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
     sec_t = np.zeros(NB)
     sec_y = np.zeros((NB, NS))
     sec_aux = np.zeros((NB, 3))
+    # breakaways: time, bit angle, cumulative stuck time, peak Ω1 of the slip phase before it
+    ba = np.zeros((NB, 4))
+    slip_max = -np.inf
     nbreak = 0
     nsec = 0
     stuck_cum = 0.0
@@ -870,6 +906,8 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
             if (a0 > 0.0 and a1 < 0.0) or (a0 < 0.0 and a1 > 0.0):
                 th_x = _locate(EV_ACCEL, P, tw, tT, mode, y, K, hh, 0.0, a0, th_end, a1, ytmp, dtmp)
                 _dense(y, K, hh, th_x, ytmp)
+                if a0 > 0.0:
+                    slip_max = max(slip_max, ytmp[BIT_SPEED])
                 if a0 < 0.0:  # minimum (a value within rounding of zero is the zero it touches)
                     wmin = ytmp[BIT_SPEED] if abs(ytmp[BIT_SPEED]) > 1e-12 * sc[BIT_SPEED] else 0.0
                     run_min = min(run_min, wmin)
@@ -966,6 +1004,11 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
             y[:] = ynew
             new = _new_mode(P, tw, tT, mode, y, Ts, dtmp)
             if mode == STUCK and new != STUCK:
+                ba[nbreak % NB, 0] = t
+                ba[nbreak % NB, 1] = y[BIT_ANGLE]
+                ba[nbreak % NB, 2] = stuck_cum
+                ba[nbreak % NB, 3] = slip_max
+                slip_max = -np.inf
                 nbreak += 1
                 stick_max = max(stick_max, t - stick_t0)
             elif mode != STUCK and new == STUCK:
@@ -1056,7 +1099,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
         io += 1
 
     if status == ST_NOT_CONVERGED:
-        status = _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, mode, y,
+        status = _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, ba, nbreak, mode, y,
                                       K[0, BIT_SPEED], t, res)
     res[R_STATUS] = status
     res[R_T] = t
