@@ -78,29 +78,38 @@ def to_si(value, dimension: str, field: str) -> float:
             digits = int(abs(value).bit_length() * 0.30103) + 1
             raise ConfigError(field, f"number out of range (about {digits} digits, too large for a float)") from None
     elif isinstance(value, str):
-        import pint
-
-        ureg = registry()
         try:
-            q = ureg.Quantity(value.strip())
-        except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError) as exc:
-            raise ConfigError(field, f"cannot read {value!r} as a quantity ({exc})") from None
-        except Exception as exc:  # tokenizer errors and the like
-            raise ConfigError(field, f"cannot read {value!r} as a quantity ({exc})") from None
-        try:
-            if not isinstance(q, ureg.Quantity):  # "5", "inf": pint returns a bare number
-                q = ureg.Quantity(float(q))
-            if q.unitless:  # a bare number in a string is SI, like a bare number
-                out = float(q.magnitude)
-            else:
-                out = float(q.to(target).magnitude) if target else float(q.to("").magnitude)
-        except pint.errors.DimensionalityError:
-            want = target or "dimensionless"
-            raise ConfigError(
-                field, f"{value!r} has units of {q.units:~P} (dimension {q.dimensionality}), expected {want}"
-            ) from None
+            out = _string_to_si(value.strip(), target)
+        except _Unreadable as exc:
+            raise ConfigError(field, str(exc).replace("VALUE", repr(value))) from None
     else:
         raise ConfigError(field, f"expected a number or a quantity string, got {type(value).__name__}")
     if not math.isfinite(out):
         raise ConfigError(field, f"must be finite, got {value!r}")
     return out
+
+
+class _Unreadable(ValueError):
+    """A unit string pint cannot read or convert (the message has VALUE where the text goes)."""
+
+
+@functools.lru_cache(maxsize=4096)
+def _string_to_si(text: str, target: str) -> float:
+    """``text`` (a quantity string) in the SI unit ``target``; cached: pint parses a string in
+    ~0.1 ms, and the same strings come back (every config load, every sweep spec)."""
+    import pint
+
+    ureg = registry()
+    try:
+        q = ureg.Quantity(text)
+    except Exception as exc:  # undefined units, syntax and tokenizer errors alike
+        raise _Unreadable(f"cannot read VALUE as a quantity ({exc})") from None
+    try:
+        if not isinstance(q, ureg.Quantity):  # "5", "inf": pint returns a bare number
+            q = ureg.Quantity(float(q))
+        if q.unitless:  # a bare number in a string is SI, like a bare number
+            return float(q.magnitude)
+        return float(q.to(target).magnitude) if target else float(q.to("").magnitude)
+    except pint.errors.DimensionalityError:
+        want = target or "dimensionless"
+        raise _Unreadable(f"VALUE has units of {q.units:~P} (dimension {q.dimensionality}), expected {want}") from None
