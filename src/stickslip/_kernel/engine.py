@@ -648,11 +648,58 @@ def _distance(sec_y, c, b, sc):
 
 
 @njit(cache=True, error_model="numpy")
+def _basin(P, tw, tT, mode, y, ye, J, sc, idx, n):
+    """``(V, ρ)``: y is in a certified basin of the stable equilibrium ``ye`` if ``V < ρ``.
+
+    In scale units z (``z_i = (y − ye)_i / sc_i`` over the dynamic states), ż = Âz + g(z) with Â
+    the Jacobian ``J`` and, by the model's ``slip_curvature`` (the bit's friction its only
+    nonlinearity in slip), g nonzero only in the bit speed's equation, ``|g_b| ≤ L z_b²`` while
+    ``|z_b| ≤ r``. With X solving ÂᵀX + XÂ = −I and V = zᵀXz, using |(Xz)_b| ≤ √(X_bb V),
+    z_b² ≤ (X⁻¹)_bb V and ‖z‖² ≥ V / λmax(X):
+    V̇ ≤ −‖z‖² (1 − 2λmax‖ΔÂ‖) + 2 L √X_bb (X⁻¹)_bb V^{3/2}, ΔÂ the differencing error of Â (taken
+    ≤ 1e-6 ‖Â‖; required 4 λmax ‖ΔÂ‖ ≤ 1). So V decreases on the level set V < ρ with
+    ρ = 0.9 min(1 / (4 λmax √X_bb (X⁻¹)_bb L)², r² / (X⁻¹)_bb) (the second keeps |z_b| < r): it is
+    invariant, and every trajectory in it tends to ye. ``ρ = 0`` when there is no bound (a model
+    without ``slip_curvature``, a limited drive, a table law)."""
+    L, r = slip_curvature(P, tw, tT, mode, ye, sc)
+    if not (L < np.inf and r > 0.0) or n > 12:
+        return np.inf, 0.0
+    A = np.empty((n, n))
+    na = 0.0
+    pb = -1
+    for i in range(n):
+        if idx[i] == BIT_SPEED:
+            pb = i
+        for j in range(n):
+            A[i, j] = J[i, j] * sc[idx[j]] / sc[idx[i]]
+            na += A[i, j] * A[i, j]
+    X = _lyapunov(A, n)
+    if pb < 0 or X.shape[0] != n:
+        return np.inf, 0.0
+    hi = np.linalg.eigvalsh(X)[n - 1]
+    u = np.zeros(n)
+    u[pb] = 1.0
+    Xc = X.copy()
+    if not (4.0 * hi * 1e-6 * math.sqrt(na) <= 1.0 and _solve_in_place(Xc, u, n) and u[pb] > 0.0):
+        return np.inf, 0.0
+    rho = r * r / u[pb]
+    if L > 0.0:
+        rho = min(rho, 1.0 / (4.0 * hi * math.sqrt(X[pb, pb]) * u[pb] * L) ** 2)
+    V = 0.0
+    for i in range(n):
+        zi = (y[idx[i]] - ye[idx[i]]) / sc[idx[i]]
+        for j in range(n):
+            V += zi * X[i, j] * (y[idx[j]] - ye[idx[j]]) / sc[idx[j]]
+    return V, 0.9 * rho
+
+
+@njit(cache=True, error_model="numpy")
 def _near_equilibrium(P, tw, tT, mode, y, sc, tau, yeq):
-    """0 if y lies within 1e-3 of the scales of a linearly stable equilibrium that still slips
-    (written into yeq): deep in its linear region, where the trajectory converges to it. Otherwise
-    the time (s) to wait before looking again: the decay time to that distance predicted by the
-    slowest eigenvalue, or a quarter of the settling time when there is no stable equilibrium."""
+    """0 if y lies in a certified basin of a linearly stable equilibrium that still slips
+    (:func:`_basin`), or within 1e-3 of its scales (deep in its linear region, for models that give
+    no bound); the equilibrium is written into yeq. Otherwise the time (s) to wait before looking
+    again: the decay time to that distance predicted by the slowest eigenvalue, or a quarter of the
+    settling time when there is no stable equilibrium."""
     idx = np.empty(NS, dtype=np.int64)
     n = dynamic_states(P, idx)
     ok, ye, J = _newton(P, tw, tT, mode, y, sc, tau, idx, n)
@@ -668,10 +715,13 @@ def _near_equilibrium(P, tw, tT, mode, y, sc, tau, yeq):
     for i in range(NS):
         if i != BIT_ANGLE:
             dev = max(dev, abs(y[i] - ye[i]) / sc[i])
-    if dev <= 1e-3:
+    V, rho = _basin(P, tw, tT, mode, y, ye, J, sc, idx, n)
+    if dev <= 1e-3 or V < rho:
         yeq[:] = ye
         yeq[BIT_ANGLE] = y[BIT_ANGLE]
         return 0.0
+    if rho > 0.0:  # V decays like the deviation squared
+        return max(0.45 * math.log(V / rho) / -slow, tau)
     return max(0.9 * math.log(dev / 1e-3) / -slow, tau)
 
 

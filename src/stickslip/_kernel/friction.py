@@ -49,6 +49,20 @@ def dynamic_torque(P, o, tw, tT, speed):
     return _interp(speed, tw, tT)
 
 
+@njit(cache=True, error_model="numpy")
+def curvature_bound(P, o, w_lo):
+    """A bound on ``|T_dyn''(ω)|`` (N·m·s²/rad²) over all speeds ``ω ≥ w_lo > 0``: 0 for Coulomb,
+    ``WOB·R·|μs − μc|·γ²·exp(−γ·w_lo)`` for Pavone (its curvature decreases with speed), inf for
+    the table (its kinks have none)."""
+    law = int(P[o + F_LAW])
+    if law == LAW_COULOMB:
+        return 0.0
+    if law == LAW_PAVONE:
+        g = P[o + F_GAMMA]
+        return abs(P[o + F_WR] * (P[o + F_MUS] - P[o + F_MUC])) * g * g * math.exp(-g * w_lo)
+    return math.inf
+
+
 @njit(cache=True, inline="always", error_model="numpy")
 def _interp(x, xp, fp):
     """Linear interpolation in an ascending table, constant beyond its ends (as ``np.interp``)."""

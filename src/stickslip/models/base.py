@@ -57,7 +57,14 @@ Functions (``@njit``; ``P`` the point's parameter vector, ``tw, tT`` the batch's
 Optional: ``NORM_STATES`` (int, default ``NS``), the count the error norm's mean square is divided
 by (a model that grows states with zero derivative keeps its runs unchanged), and
 ``KERNEL_DEPENDENCIES`` (a tuple of modules whose compiled functions the kernel calls, e.g.
-:mod:`stickslip.models.top_drive`: part of the compiled engine's cache key).
+:mod:`stickslip.models.top_drive`: part of the compiled engine's cache key), and
+``slip_curvature(P, tw, tT, mode, ye, sc) -> (L, r)``: for a model whose only nonlinearity in
+slip is the bit's friction (in the bit speed's equation, a function of the bit speed alone), a bound
+``|g| ≤ L z²`` on that equation's departure from its linearisation at the equilibrium ``ye``, in
+scale units (``z = δΩ / sc[BIT_SPEED]``, ``g`` the departure divided by ``sc[BIT_SPEED]``), valid
+while ``|z| ≤ r`` and the bit slips on in ``mode``; ``(inf, 0)`` where there is none. With it the
+engine certifies a basin of stable steady rotation (a Lyapunov level set) and goes to the
+equilibrium as soon as a run enters it; without it (the default), only within 1e-3 of the scales.
 
 Models whose state count depends on the config
 -----------------------------------------------

@@ -25,7 +25,7 @@ import numpy as np
 from numba import njit
 
 from .._kernel.codes import STUCK
-from .._kernel.friction import NF, contact_torque, dynamic_torque, pack_friction
+from .._kernel.friction import NF, contact_torque, curvature_bound, dynamic_torque, pack_friction
 from .._kernel.friction import static_torque as _static
 from ..config import COMMON, TUBE, _derived, _either, _tube, _tube_partial
 from ..errors import ConfigError
@@ -188,6 +188,22 @@ def dynamic_states(P, idx):
             idx[n] = Z0 + i
             n += 1
     return n
+
+
+
+@njit(cache=True, error_model="numpy")
+def slip_curvature(P, tw, tT, mode, ye, sc):
+    """The optional contract entry (models.base): ``(L, r)`` bounding the slip dynamics' departure
+    from their linearisation at the equilibrium ``ye``, in scale units. The bit's friction is the
+    only nonlinearity (in the bit's equation, a function of the bit speed alone):
+    ``|g| ≤ ½ sup|T_dyn''| δ² / (J1 sc_Ω1) = L z²`` with δ = sc_Ω1 z, while |z| ≤ r = ½ Ω_e / sc_Ω1
+    (the bit speed stays above Ω_e / 2: it slips on, in its mode). None (inf) with a torque or
+    rate limit on the drive."""
+    if not td.is_linear(P, TD0):
+        return math.inf, 0.0
+    w = abs(ye[W1])
+    m2 = curvature_bound(P, F0, 0.5 * w)
+    return 0.5 * m2 * sc[W1] / P[J1], 0.5 * w / sc[W1]
 
 
 # ------------------------------------------------------------------ declaration

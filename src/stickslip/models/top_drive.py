@@ -210,6 +210,12 @@ def torque_limit(P, o):
     return P[o + T_TMAX]
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def is_linear(P, o):
+    """True if the drive's equations are linear in the state: no torque limit, no rate limit."""
+    return P[o + T_TMAX] == math.inf and not P[o + T_LAG] > 0.0
+
+
 # ------------------------------------------------------------------ tuning formulas
 def stiff_gains(inertia, w1, factor=4.0):
     """A stiff speed PI: the drive alone (a pure inertia I) closed by the PI has the characteristic

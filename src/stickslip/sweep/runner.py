@@ -25,6 +25,7 @@ OUTPUTS = {
     "stick_fraction": "1", "severity": "1", "regime": "", "status": "", "time_to_steady": "s",
 }
 _INITIALS = {"rest": L.INIT_REST, "equilibrium": L.INIT_EQUILIBRIUM, "stable": L.INIT_STABLE}
+_NUMBERS = {int, float, np.float64, np.float32, np.int64, np.int32}  # swept values taken as SI numbers
 
 
 def _columns(base, keys, rows, errors, idx):
@@ -33,8 +34,9 @@ def _columns(base, keys, rows, errors, idx):
     cols = {}
     for k in keys:
         raw = [rows[i][k] for i in idx]
-        if all(isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool) for v in raw):
-            cols[k] = np.asarray(raw, dtype=float)
+        if set(map(type, raw)) <= _NUMBERS or \
+                all(isinstance(v, (int, float, np.floating, np.integer)) and not isinstance(v, bool) for v in raw):
+            cols[k] = np.asarray(raw, dtype=float)  # (the common types checked first, in C)
             continue
         dim = _check_key(base.model, k)
         col = np.full(len(idx), np.nan)
