@@ -285,6 +285,8 @@ class TestRig:
     bit_damping: float = 0.0
     top_damping: float = 0.0
     stiffness_ratio: float = math.nan
+    #: a measured normal force driving the brake friction (models.normal_force.NormalForce), or None
+    normal_force: object = None
 
     model = "test_rig"
     __test__ = False  # not a pytest class

@@ -37,7 +37,7 @@ def summary_attrs(res) -> dict:
     return out
 
 
-def simulate(config, *, output_from=0.0):
+def simulate(config, *, output_from=0.0, normal_force=None):
     """Integrate one run of a model config with exact stick/slip events.
 
     Parameters
@@ -48,6 +48,14 @@ def simulate(config, *, output_from=0.0):
     output_from : float
         Keep the outputs from this time on (s; the grid stays ``k · output_step``): the run still
         starts at t = 0, only a transient nobody looks at is not recorded.
+    normal_force : NormalForce, (times, forces) or DataArray over time, optional
+        Rig model only: a measured brake normal force (N) on the run's clock (t = 0 at its start)
+        that drives the friction, linearly interpolated, end values held
+        (:mod:`stickslip.models.normal_force`; e.g.
+        ``normal_force.from_measurement(ds, t0, t1, offset=t0)``). The law is given at the
+        config's ``bit.wob``, and scaled by N(t)/``bit.wob``. A driven run is not autonomous: it
+        runs to its end and is never declared steady (status ``not converged``; the
+        ``steady_*`` metrics are those of its last cycles). Default: the constant ``bit.wob``.
 
     Returns
     -------
@@ -63,6 +71,8 @@ def simulate(config, *, output_from=0.0):
     cfg = load_config(config)
     p = cfg.params
     model = cfg.spec
+    if normal_force is not None:
+        p = _driven(cfg, p, normal_force)
     duration, G = run_settings(cfg, stop=False)
     dt = cfg.get("simulation.output_step")
     if not 0 < dt <= duration:
@@ -105,8 +115,22 @@ def simulate(config, *, output_from=0.0):
     attrs.update(model.attrs(p))
     attrs["static_torque"] = float(p.friction.static_torque)
     attrs["stick_tolerance"] = float(cfg.get("friction.stick_tolerance"))
+    if normal_force is not None:
+        attrs["normal_force"] = f"driven by a series ({p.normal_force.source or 'given'}), reference {p.normal_force.reference:g} N"
     attrs.update(summary_attrs(res))
     ds.attrs.update(attrs)
     from .io import tag
 
     return tag(ds, "run")
+
+
+def _driven(cfg, p, normal_force):
+    """The rig record with a normal-force series attached (reference: the config's bit.wob)."""
+    import dataclasses
+
+    from .models.normal_force import as_normal_force
+
+    if not hasattr(p, "normal_force"):
+        raise ConfigError("normal_force", f"model '{cfg.model}' takes no normal-force series (only test_rig does)")
+    nf = as_normal_force(normal_force).with_reference(cfg.get("bit.wob"))
+    return dataclasses.replace(p, normal_force=nf)

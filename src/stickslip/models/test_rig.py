@@ -7,6 +7,13 @@
     L i'   = V − R i − ke Ω2
 
 State ``y``: rotor angle φ1, twist φ2 − φ1, rotor speed Ω1, motor speed Ω2, armature current i.
+
+Driven by a measured normal force (:mod:`stickslip.models.normal_force`): the kernel is compiled as
+the variant ``DRIVEN = 1`` (:func:`kernel`, ``build.specialise``) with a sixth state, the clock
+``t``, and the series appended to ``P``; the brake friction is then ``T_dyn(|Ω1|) · N(t)/N_ref``
+and the static limit ``T_s · N(t)/N_ref`` (the stick test divides the held torque by ``N(t)/N_ref``
+instead, as the engine's static limit is one number). ``DRIVEN = 0`` (this module, no series) is
+the autonomous model, its compiled code unchanged.
 """
 
 from __future__ import annotations
@@ -22,17 +29,22 @@ from .._kernel.friction import NF, contact_torque, dynamic_torque, pack_friction
 from .._kernel.friction import static_torque as _static
 from ..config import COMMON
 from ..params import TestRig
+from .._kernel.build import specialise
 from . import register
 from .base import Model, Variable
+from .normal_force import D_HEAD, D_M, D_REF, TINY, drive_block
 
 PHI, X, W1, W2, I = 0, 1, 2, 3, 4
-NS = 5
+CLOCK = 5  # the driven variant's clock (s)
+DRIVEN = 0  # 1: the variant driven by a normal-force series (kernel(record) compiles it)
+NS = 5 + DRIVEN
+NORM_STATES = 5  # the error norm averages over the five physical states (the clock's error is 0)
 BIT_ANGLE = PHI
 BIT_SPEED = W1
 NOUT = 2  # brake torque on the rotor, motor torque kT·i
 J1, JM, K, C1, CS, CM, R, L, KE, KT, TF, V = range(12)
 F0 = 12
-NP = F0 + NF
+NP = F0 + NF  # the driven variant appends the normal-force block (models.normal_force) from NP on
 
 
 # ------------------------------------------------------------------ kernel (see models.base)
@@ -42,7 +54,40 @@ def string_torque(P, y):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def held_torque(P, y):
+    """The torque a stuck rotor holds (N·m)."""
+    return P[K] * y[X] + P[CS] * y[W2]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def force_ratio(P, y):
+    """N(t)/N_ref at the clock ``y[CLOCK]`` (driven variant): linear between the samples, end
+    values held outside them (binary search in ``P``, no allocation)."""
+    m = int(P[NP + D_M])
+    a = NP + D_HEAD  # times
+    b = a + m  # forces
+    t = y[CLOCK]
+    if t <= P[a]:
+        n = P[b]
+    elif t >= P[a + m - 1]:
+        n = P[b + m - 1]
+    else:
+        lo = 0
+        hi = m - 1
+        while hi - lo > 1:
+            mid = (lo + hi) // 2
+            if P[a + mid] <= t:
+                lo = mid
+            else:
+                hi = mid
+        n = P[b + lo] + (P[b + hi] - P[b + lo]) * (t - P[a + lo]) / (P[a + hi] - P[a + lo])
+    return n / P[NP + D_REF]
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def stuck_torque(P, tw, tT, y):
+    if DRIVEN:  # stuck while |held| ≤ T_s·N(t)/N_ref, i.e. |held|/(N(t)/N_ref) ≤ T_s
+        return held_torque(P, y) / max(force_ratio(P, y), TINY)
     return P[K] * y[X] + P[CS] * y[W2]
 
 
@@ -53,6 +98,10 @@ def static_torque(P):
 
 @njit(cache=True, error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
+    if DRIVEN:
+        if mode == STUCK:
+            return held_torque(P, y)
+        return force_ratio(P, y) * contact_torque(P, F0, tw, tT, mode, y[W1], 0.0)
     return contact_torque(P, F0, tw, tT, mode, y[W1], stuck_torque(P, tw, tT, y))
 
 
@@ -68,6 +117,8 @@ def rhs(P, tw, tT, mode, y, D, j):
     D[j, X] = y[W2] - y[W1]
     D[j, W2] = (P[KT] * y[I] - P[CM] * y[W2] - ts - P[TF]) / P[JM]
     D[j, I] = (P[V] - P[R] * y[I] - P[KE] * y[W2]) / P[L]
+    if DRIVEN:
+        D[j, CLOCK] = 1.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -88,6 +139,8 @@ def scales(P, tw, tT, w_nom, sc):
     sc[W1] = sw
     sc[W2] = sw
     sc[I] = max(Ts / P[KT], 1e-12) if Ts > 0 else 1.0
+    if DRIVEN:
+        sc[CLOCK] = math.sqrt(P[J1] / k)
     return math.sqrt(P[J1] / k)
 
 
@@ -110,6 +163,8 @@ def fill_steady(P, tw, tT, w, y):
     y[W2] = w
     y[X] = (math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)), w) + P[C1] * w) / P[K]
     y[I] = (P[V] - P[KE] * w) / P[R]
+    if DRIVEN:
+        y[CLOCK] = 0.0
 
 
 @njit(cache=True, error_model="numpy")
@@ -123,6 +178,9 @@ def dynamic_states(P, idx):
     idx[1] = W1
     idx[2] = W2
     idx[3] = I
+    if DRIVEN:  # the clock: its constant rate leaves Newton no equilibrium (no steady-state shortcut)
+        idx[4] = CLOCK
+        return 5
     return 4
 
 
@@ -164,7 +222,17 @@ def pack(p: TestRig, n: int):
     P[:, TF] = p.friction_torque
     P[:, V] = p.voltage
     P[:, F0:F0 + NF], tw, tT = pack_friction(p.friction, n)
+    if p.normal_force is not None:  # the driven variant: the series after the model's parameters
+        P = np.hstack([P, np.broadcast_to(drive_block(p.normal_force), (n, D_HEAD + 2 * p.normal_force.times.size))])
     return P, tw, tT
+
+
+def kernel(record):
+    """This module's kernel, or, for a record driven by a normal-force series, its variant
+    ``DRIVEN = 1`` with the clock state (compiled once, from this source)."""
+    if getattr(record, "normal_force", None) is None:
+        return sys.modules[__name__]
+    return specialise(sys.modules[__name__], "driven", {"DRIVEN": 1, "NS": 6})
 
 
 def variables(p, Y, O):
@@ -190,7 +258,7 @@ def attrs(p) -> dict:
 
 
 MODEL = register(Model(
-    name="test_rig", kernel=sys.modules[__name__], schema=SCHEMA, build=build, pack=pack,
+    name="test_rig", kernel=kernel, schema=SCHEMA, build=build, pack=pack,
     states=(Variable("rotor_angle", "rad", "rotor angle φ1"), Variable("twist", "rad", "twist φ2 − φ1"),
             Variable("rotor_speed", "rad/s", "rotor speed Ω1"), Variable("motor_speed", "rad/s", "motor speed Ω2"),
             Variable("current", "A", "armature current i")),
