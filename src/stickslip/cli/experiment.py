@@ -118,6 +118,13 @@ def _output_error_options(i):
                    help="output-error: weight of the --features terms (default 1; each in units of 1 %% of the value)")
     i.add_argument("--bootstrap", type=int, default=0, metavar="N",
                    help="output-error: parametric-bootstrap intervals from N refits")
+    _normal_force_option(i)
+
+
+def _normal_force_option(p):
+    p.add_argument("--normal-force", choices=("mean", "series"), default="mean",
+                   help="brake force of the model: each window's mean measured force (default), or the measured "
+                        "force itself driving the model sample by sample (docs/experiments.md)")
 
 
 def _register_validate(esub):
@@ -131,6 +138,7 @@ def _register_validate(esub):
     v.add_argument("--signals", metavar="S,S,...", help="channels compared cycle by cycle")
     v.add_argument("--settle", type=float, default=8.0, metavar="SECONDS", help="simulated transient (default 8 s)")
     v.add_argument("--plot", metavar="PNG", help="write the measured vs predicted figure")
+    _normal_force_option(v)
     v.set_defaults(func=run_validate)
 
 
@@ -239,7 +247,7 @@ def run_identify(args) -> int:
     window = _one_window(args.window)
     result = identify(ds, cfg, args.fit, window=window, features=features, waveform=args.waveform,
                       stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, settle=args.settle,
-                      start=start or None)
+                      start=start or None, normal_force=args.normal_force)
     w = result.window
     print(f"window          {w[0]:g}–{w[1]:g} s, stick tolerance {result.stick_tolerance * RPM:.3g} rpm, "
           f"{result.measured_cycle['n_cycles']} measured cycles")
@@ -281,7 +289,7 @@ def _run_output_error(args, ds, cfg):
     result = identify_output(ds, cfg, args.fit, windows=windows, local=local, signals=args.signals,
                              settle=args.settle, start=parse_sets(args.start) or None,
                              stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, features=features,
-                             feature_weight=args.feature_weight or 1.0)
+                             feature_weight=args.feature_weight or 1.0, normal_force=args.normal_force)
     if args.bootstrap:
         bootstrap(result, args.bootstrap)
     print(result.summary())
@@ -312,6 +320,9 @@ def _write_output_fit(result, args):
             lines.append(f"#   window {a:g}-{b:g} s: mean brake force {mc.wob:.6g} N, {mc.n_cycles} whole cycles")
     lines.append(f"# chi2/dof {result.chi2_reduced:.4g}; bit.wob below is the first window's; friction follows "
                  "the brake force (`experiment validate`).")
+    lines.append(f"# normal force: {result.normal_force}" + (" (the measured force drove the model: validate with "
+                                                            "--normal-force series)" if result.normal_force == "series"
+                                                            else " (each window's mean)"))
     path = Path(args.output)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n\n" + result.config.to_toml(), encoding="utf-8")
@@ -325,7 +336,7 @@ def run_validate(args) -> int:
     ds = _read(args.data, args.channels)
     window = _one_window(args.window)
     result = validate(cfg, ds, window, signals=args.signals, settle=args.settle,
-                      stick_tolerance=args.stick_tolerance, cutoff=args.cutoff)
+                      stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, normal_force=args.normal_force)
     print(f"model {args.fitted}, data {args.data}")
     print(result.summary())
     if args.plot:

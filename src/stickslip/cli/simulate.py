@@ -1,4 +1,5 @@
-"""``stickslip simulate CONFIG.toml [-o run.nc] [--plot PREFIX] [--set key=value ...]``."""
+"""``stickslip simulate CONFIG.toml [-o run.nc] [--plot PREFIX] [--set key=value ...]
+[--normal-force DATA --channels MAP [--from T0]]``."""
 
 from __future__ import annotations
 
@@ -12,7 +13,31 @@ def register(sub):
     p.add_argument("--plot", metavar="PREFIX", help="write PREFIX_timeseries.png, PREFIX_phase.png, PREFIX_friction.png "
                    "(PREFIX.pdf or PREFIX.svg: those formats)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
+    p.add_argument("--normal-force", metavar="DATA", help="rig model: drive the brake friction with the normal force "
+                   "(wob channel) measured in this file (.mat, .csv, .tdms; needs --channels)")
+    p.add_argument("--channels", metavar="MAP.toml", help="channel map of the --normal-force file")
+    p.add_argument("--from", dest="start", type=float, metavar="SECONDS",
+                   help="record time of the run's t = 0 (default: the record's start)")
     p.set_defaults(func=run)
+
+
+def _drive(args, cfg):
+    """The measured normal force of --normal-force over the run, on its clock (None without it)."""
+    from ..errors import ConfigError
+
+    if not args.normal_force:
+        for opt, v in (("--channels", args.channels), ("--from", args.start)):
+            if v is not None:
+                raise ConfigError(opt, "is an option of --normal-force")
+        return None
+    if not args.channels:
+        raise ConfigError("--channels", "--normal-force needs the file's channel map")
+    from ..experiment.drive import record_drive
+    from ..experiment.readers import read_measurement
+
+    ds = read_measurement(args.normal_force, args.channels)
+    start = float(ds["time"].values[0]) if args.start is None else args.start
+    return record_drive(ds, start, cfg.get("simulation.duration"))
 
 
 def _check_outputs(args):
@@ -26,7 +51,8 @@ def _check_outputs(args):
 
         figs = run_figure_paths(args.plot)
         outputs.append(("--plot", figs[0], figs[1:]))
-    check_outputs(outputs, inputs=[input_config_path(args.config)])
+    extra = [p for p in (args.normal_force, args.channels) if p]
+    check_outputs(outputs, inputs=[input_config_path(args.config), *extra])
 
 
 def run(args) -> int:
@@ -40,7 +66,7 @@ def run(args) -> int:
     changes = parse_sets(args.set)
     if changes:
         cfg = cfg.replace(changes)
-    ds = simulate(cfg)
+    ds = simulate(cfg, normal_force=_drive(args, cfg))
     status = str(ds.attrs["status"])
     if not status.startswith("failed") and not np.isfinite(ds["bit_speed"].values).any():
         status = "failed: non-finite state"  # nothing finite to report (e.g. a diverging PI loop)
@@ -48,7 +74,8 @@ def run(args) -> int:
         print("regime          unknown (no steady state: the run failed)")
     else:
         print_metrics(metrics(ds))
-    print(f"status          {status}")
+    print(f"status          {status}" + (" (driven by a measured normal force: never steady)"
+                                             if "normal_force" in ds.attrs else ""))
     if args.output:
         save_dataset(ds, args.output)
         print(f"wrote {args.output}")

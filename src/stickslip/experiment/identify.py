@@ -411,7 +411,7 @@ def _as_si(key, value, cfg):
 
 def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, waveform=False, stick_tolerance=None,
              cutoff=None, min_stick=MIN_STICK, min_slip=MIN_SLIP, settle=3.0, start=None, bins=20,
-             max_nfev=100, diff_step=0.01, operating_point=True) -> Identification:
+             max_nfev=100, diff_step=0.01, operating_point=True, normal_force="mean") -> Identification:
     """Fit model parameters to a measured run (see the module docstring for the method).
 
     Parameters
@@ -447,6 +447,10 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
         Set the model's ``bit.wob`` to the window's mean measured WOB (when the dataset has a
         ``wob`` channel and ``bit.wob`` is not fitted): the run's operating condition, which the
         Pavone law uses and :func:`~.compare.numerical_bifurcation` scales the friction from.
+    normal_force : {"mean", "series"}
+        ``"series"``: the measured force drives the model, from ``settle`` s before the window on
+        the record's clock (:mod:`.drive`), and the friction keys come from the torque normalised
+        to the window's mean force; ``bit.wob`` is then the mean (the reference).
 
     Returns
     -------
@@ -462,7 +466,9 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
         A window without stick-slip cycles or without the signals needed.
     """
     from ..simulate import simulate
+    from .drive import at_mean_force, check_force, window_drive
 
+    normal_force = check_force(normal_force)
     base = load_config(config)
     keys = _check_fit_keys(base, fit)
     features = tuple(features or ())
@@ -512,7 +518,11 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
     # stage 1: friction
     friction_keys = [k for k in keys if k.startswith("friction.")]
     structural = [k for k in keys if not k.startswith("friction.")]
-    fvals, fsig, curve = _friction_stage(base, friction_keys, ds, window, opts, bins)
+    driven = normal_force == "series"
+    if driven and "bit.wob" not in operating:
+        raise ConfigError("normal_force", "'series' needs a wob channel and bit.wob in the model, not fitted")
+    fvals, fsig, curve = _friction_stage(base, friction_keys, at_mean_force(ds, window) if driven else ds, window,
+                                         opts, bins)
     try:
         cfg1 = base.replace(fvals) if fvals else base
     except ConfigError as exc:
@@ -523,6 +533,7 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
     dt = 1.0 / probe.sample_rate
     sim_window = (settle, settle + span)
     sim_base = cfg1.replace({"simulation.duration": settle + span + dt, "simulation.output_step": dt})
+    drive = window_drive(ds, window, settle, settle + span + dt) if driven else None
     p0 = {}
     for k in structural:
         v = sim_base.get(k)
@@ -536,7 +547,7 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
     def run(x):
         changes = {k: p0[k] * math.exp(float(u)) for k, u in zip(structural, x)}
         cfg = sim_base.replace(changes) if changes else sim_base
-        return simulate(cfg)
+        return simulate(cfg, normal_force=drive)
 
     def feats_of(sim):
         m = measured_metrics(sim, sim_window, **opts)

@@ -16,7 +16,9 @@ cycle of every window:
   fit repeated once: the maximum-likelihood weights with one unknown variance per signal;
 * brake friction is a **coefficient × the measured normal force**: the model's ``bit.wob`` is each
   window's mean measured WOB (the Pavone law ``WOB·R·(μc + (μs − μc) e^{−γ|Ω|})`` then predicts
-  another brake force; with a Coulomb or table law the torques are in N·m and do not follow it);
+  another brake force; with a Coulomb or table law the fitted torques are those at the first
+  window's force and are scaled ∝ WOB in the others). With ``normal_force="series"`` the measured
+  force drives the model instead, sample by sample (:mod:`.drive`);
 * all keys are fitted jointly by :func:`scipy.optimize.least_squares` in log of each value.
   ``local`` keys (e.g. ``motor.voltage``) get one value per window — the operating point —, the
   others are shared (the structure).
@@ -93,6 +95,7 @@ class OutputFit:
     bootstrap: dict = field(default_factory=dict)
     measured: list = field(default_factory=list, repr=False)
     _problem: object = field(default=None, repr=False)
+    normal_force: str = "mean"
 
     def __str__(self):
         return self.summary()
@@ -103,6 +106,7 @@ class OutputFit:
         lines = []
         for (t0, t1), mc, q in zip(self.windows, self.cycles, self.quality):
             wob = f", mean brake force {mc.wob:.4g} N" if math.isfinite(mc.wob) else ""
+            wob += " (driving the model as measured)" if self.normal_force == "series" else ""
             lines.append(f"window {t0:g}–{t1:g} s: {mc.n_cycles} whole cycles ({mc.n_skipped} left out){wob}")
             lines += [f"  data: {x}" for x in describe_quality(q)]
         width = max(len(k) for k in self.fitted)
@@ -153,6 +157,11 @@ class _Problem:
     cutoff: object = None
     max_nfev: int = 80
     reweight: bool = True
+    #: per window: the measured run whose normal force drives the model (normal_force="series"), and
+    #: the record time of the model's t = 0 (its clock, aligned on the breakaways at each run)
+    drives: list = None
+    offsets: list = None
+    normal_force: str = "mean"
 
     @property
     def n_params(self):
@@ -182,11 +191,26 @@ class _Problem:
         from ..simulate import simulate
 
         # the transient before the compared cycles is integrated, not recorded
-        sim = simulate(self.base[w].replace(self.changes(x, w)), output_from=max(0.0, self.settle - RECORD_MARGIN))
-        breaks = simulated_breakaways(sim, self.settle, self.tolerances[w], **self.opts)
+        cfg = self.base[w].replace(self.changes(x, w))
+        out_from = max(0.0, self.settle - RECORD_MARGIN)
+        if self.drives:  # the measured force drives the run, its clock aligned on the breakaways
+            sim, breaks, self.offsets[w] = self.driven_run(cfg, out_from, w)
+        else:
+            sim = simulate(cfg, output_from=out_from)
+            breaks = simulated_breakaways(sim, self.settle, self.tolerances[w], **self.opts)
         if breaks.size < 2:
             raise DataError("model", "the model does not stick-slip")
         return sim, breaks
+
+    def driven_run(self, cfg, out_from, w):
+        from ..simulate import simulate
+        from .drive import aligned_run
+
+        mc = self.cycles[w]
+        return aligned_run(lambda nf: simulate(cfg, output_from=out_from, normal_force=nf),
+                           lambda sim: simulated_breakaways(sim, self.settle, self.tolerances[w], **self.opts),
+                           self.drives[w], mc.window[0] - self.settle, cfg.get("simulation.duration"), mc.breaks,
+                           cfg.get("simulation.output_step"))
 
     def residual(self, x):
         out = []
@@ -226,7 +250,8 @@ def _windows_and_runs(ds, windows):
     return runs, [_check_window(w, np.asarray(r["time"].values, float)) for r, w in zip(runs, windows)]
 
 
-def _setup(runs, windows, base, shared, local, signals, settle, opts, stick_tolerance, cutoff, operating_point):
+def _setup(runs, windows, base, shared, local, signals, settle, opts, stick_tolerance, cutoff, operating_point,
+           normal_force="mean"):
     from .compare import _point_changes
 
     cycles, cfgs, tols, factors = [], [], [], []
@@ -262,10 +287,26 @@ def _setup(runs, windows, base, shared, local, signals, settle, opts, stick_tole
         if k in shared:
             names.append(k)
     prob = _Problem(cfgs, names, local, p0, cycles, tols, settle, opts, use_wob=use_wob,
-                    stick_tolerance=stick_tolerance, cutoff=cutoff)
+                    stick_tolerance=stick_tolerance, cutoff=cutoff, normal_force=normal_force)
+    if normal_force == "series":
+        prob.drives = _drives(runs, windows, cfgs, settle, use_wob)
+        prob.offsets = [win[0] - settle for win in windows]
     if base.get("friction.law") in ("coulomb", "table"):
         prob.factors = factors
     return prob, base
+
+
+def _drives(runs, windows, cfgs, settle, use_wob):
+    """Per window: the measured run whose force drives the model (checked over the model's run:
+    :func:`~.drive.window_drive` refuses long gaps)."""
+    from .drive import window_drive
+
+    if not use_wob:
+        raise ConfigError("normal_force", "'series' needs a wob channel in every window and bit.wob in the model, "
+                                          "not among the fitted keys")
+    for ds, win, cfg in zip(runs, windows, cfgs):
+        window_drive(ds, win, settle, cfg.get("simulation.duration"))
+    return list(runs)
 
 
 def _assemble(values: dict) -> dict:
@@ -288,7 +329,7 @@ def _assemble(values: dict) -> dict:
 def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, settle=8.0, start=None,
                     stick_tolerance=None, cutoff=None, min_stick=MIN_STICK, min_slip=MIN_SLIP, max_nfev=80,
                     diff_step=DIFF_STEP, reweight=True, operating_point=True, curve_start=True,
-                    feature_start=True, features=(), feature_weight=1.0) -> OutputFit:
+                    feature_start=True, features=(), feature_weight=1.0, normal_force="mean") -> OutputFit:
     """Output-error fit of config keys on the raw channels of one or several windows.
 
     Parameters
@@ -323,17 +364,26 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
         Start the other shared keys from a fit of the first window's cycle features (period,
         peak, mean speed, stick fraction: :func:`~.identify.identify`), which brings the model's
         cycle close enough for the output-error fit not to lose its phase.
+    normal_force : {"mean", "series"}
+        The brake force the model runs at: each window's mean (``bit.wob``), or the measured
+        force itself driving it, sample by sample, from ``settle`` s before the window
+        (:mod:`.drive`; the curve start then uses the torque normalised to the mean force).
     """
+    from .drive import check_force
+
+    normal_force = check_force(normal_force)
     t_start = _time.perf_counter()
     base, shared, local = _keys(config, fit, local, start)
     runs, windows = _windows_and_runs(ds, windows)
     opts = {"min_stick": min_stick, "min_slip": min_slip}
     if curve_start:
-        base = _curve_start(base, shared, set(start or ()), runs[0], windows[0], stick_tolerance, cutoff, opts)
+        base = _curve_start(base, shared, set(start or ()), runs[0], windows[0], stick_tolerance, cutoff, opts,
+                            normal_force)
     if feature_start:
-        base = _feature_start(base, shared + list(local), runs[0], windows[0], stick_tolerance, cutoff, opts)
+        base = _feature_start(base, shared + list(local), runs[0], windows[0], stick_tolerance, cutoff, opts,
+                              normal_force)
     prob, base = _setup(runs, windows, base, shared, local, signals, float(settle), opts, stick_tolerance, cutoff,
-                        operating_point)
+                        operating_point, normal_force)
     prob.weights = [dict.fromkeys(mc.signals, 1.0) for mc in prob.cycles]
     if features:
         _set_features(prob, features, feature_weight, runs, windows, cutoff, opts)
@@ -345,6 +395,7 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
                   cutoff)
     out._problem = (prob, diff_step)
     out.measured = list(runs)
+    out.normal_force = normal_force
     return out
 
 
@@ -391,12 +442,15 @@ def _fit(prob, max_nfev, diff_step, reweight):
     return res, nfev
 
 
-def _curve_start(base, shared, given, ds, window, stick_tolerance, cutoff, opts):
+def _curve_start(base, shared, given, ds, window, stick_tolerance, cutoff, opts, normal_force="mean"):
+    from .drive import at_mean_force
     from .identify import _friction_stage
 
     keys = [k for k in shared if k.startswith("friction.") and k not in given]
     if not keys or "bit_torque" not in ds:
         return base
+    if normal_force == "series":  # the coefficient curve, at the window's mean force
+        ds = at_mean_force(ds, window)
     cfg = base
     if "wob" in ds and base.has("bit.wob") and "bit.wob" not in shared:
         from .compare import _channel_mean
@@ -415,7 +469,7 @@ def _curve_start(base, shared, given, ds, window, stick_tolerance, cutoff, opts)
         return base
 
 
-def _feature_start(base, shared, ds, window, stick_tolerance, cutoff, opts):
+def _feature_start(base, shared, ds, window, stick_tolerance, cutoff, opts, normal_force="mean"):
     from .identify import identify
 
     keys = [k for k in shared if not k.startswith("friction.")]
@@ -425,7 +479,7 @@ def _feature_start(base, shared, ds, window, stick_tolerance, cutoff, opts):
     feats = ("period", "bit_speed_max", "bit_speed_mean", "stick_fraction", "bit_speed_min")[:max(2, min(n, 5))]
     try:
         r = identify(ds, base, keys, window=window, features=feats, stick_tolerance=stick_tolerance, cutoff=cutoff,
-                     max_nfev=30, **opts)
+                     max_nfev=30, normal_force=normal_force, **opts)
     except StickSlipError:
         return base
     sd = {k: r.uncertainty[k] / r.fitted[k] for k in keys}

@@ -203,15 +203,21 @@ def _replicate(prob, x, w, ds, rng, errors):
     dt = float(np.median(np.diff(t)))
     cfg = prob.base[w].replace({**prob.changes(x, w), "simulation.duration": prob.settle + (t1 - t0) + 2 * dt,
                                 "simulation.output_step": dt / PHASES})
-    sim = simulate(cfg).isel(time=slice(int(rng.integers(PHASES)), None, PHASES))  # a sub-sample phase
-    sim = sim.assign_coords(time=t0 - prob.settle + dt * np.arange(sim.sizes["time"]))
+    drive, start = None, t0 - prob.settle
+    if prob.drives:  # the measured force drives the replicate too, on the fit's aligned clock
+        from .drive import record_drive
+
+        start = prob.offsets[w]
+        drive = record_drive(prob.drives[w], start, cfg.get("simulation.duration"))
+    sim = simulate(cfg, normal_force=drive).isel(time=slice(int(rng.integers(PHASES)), None, PHASES))  # sub-sample phase
+    sim = sim.assign_coords(time=start + dt * np.arange(sim.sizes["time"]))
     noise, extra = _record_noise(ds, mc.window)
     cpr = next((ds[a].attrs.get("counts_per_rev") for a in ANGLE_CHANNELS if a in ds), None)
     if cpr:  # the encoders' zero is arbitrary
         q = 2 * math.pi / float(cpr)
         sim = sim.assign({a: sim[a] + rng.uniform(0.0, q) for a in ANGLE_CHANNELS if a in sim})
     syn = synthesize(sim, sample_rate=1.0 / dt, counts_per_rev=int(cpr) if cpr else None,
-                     wob=mc.wob if math.isfinite(mc.wob) else None, seed=int(rng.integers(2**31)), **noise)
+                     wob=mc.wob if math.isfinite(mc.wob) and drive is None else None, seed=int(rng.integers(2**31)), **noise)
     syn = syn.assign({k: syn[k] + rng.normal(0.0, s, syn.sizes["time"]) for k, s in extra.items() if k in syn})
     syn = _add_model_error(syn, mc.window, errors, rng)
     syn = _invalid_as_in(syn, ds)

@@ -10,6 +10,9 @@ window's length) and compares, with the same definitions on both sides:
 * the mean cycle's bit speed (:func:`~.metrics.cycle_features`, normalised cycle): RMS difference;
 * each raw signal over the whole cycles, re-synchronised at each breakaway
   (:func:`~.oefit.signal_rms`).
+
+With ``normal_force="series"`` the window's measured force drives the model instead of its mean,
+from ``settle`` s before the window on the record's clock (:mod:`.drive`).
 """
 
 from __future__ import annotations
@@ -49,6 +52,7 @@ class Validation:
     predicted_cycle: dict = field(default=None, repr=False)
     measured_dataset_time: object = field(default=None, repr=False)
     measured_dataset_speed: object = field(default=None, repr=False)
+    normal_force: str = "mean"
 
     def __str__(self):
         return self.summary()
@@ -58,6 +62,8 @@ class Validation:
 
         t0, t1 = self.window
         wob = f", mean brake force {self.wob:.4g} N" if math.isfinite(self.wob) else ""
+        if self.normal_force == "series":
+            wob += " (the model driven by the measured force)"
         lines = [f"window {t0:g}–{t1:g} s{wob}"] + [f"data: {x}" for x in describe_quality(self.quality)]
         lines.append(f"{'':<16}{'measured':>12}{'predicted':>12}{'error':>10}")
         for k in METRICS:
@@ -75,12 +81,16 @@ class Validation:
 
 
 def validate(config, ds, window=None, *, signals=None, settle=8.0, stick_tolerance=None, cutoff=None,
-             min_stick=MIN_STICK, min_slip=MIN_SLIP, operating_point=True, scale_friction=True) -> Validation:
+             min_stick=MIN_STICK, min_slip=MIN_SLIP, operating_point=True, scale_friction=True,
+             normal_force="mean") -> Validation:
     """Predict a measured window with a fitted model (see the module docstring)."""
+    from ..errors import ConfigError
     from ..simulate import simulate
     from .compare import _point_changes
+    from .drive import aligned_run, check_force, window_drive
     from .oefit import signal_rms
 
+    normal_force = check_force(normal_force)
     cfg = load_config(config)
     window = _check_window(window, np.asarray(ds["time"].values, float))
     opts = {"min_stick": min_stick, "min_slip": min_slip}
@@ -91,7 +101,16 @@ def validate(config, ds, window=None, *, signals=None, settle=8.0, stick_toleran
         cfg = cfg.replace(_point_changes(cfg, "bit.wob", mc.wob, scale_friction))
     span = window[1] - window[0]
     dt = 1.0 / float(ds.attrs.get("sample_rate") or 1.0 / np.median(np.diff(ds["time"].values)))
-    sim = simulate(cfg.replace({"simulation.duration": settle + span + dt, "simulation.output_step": dt}))
+    run_cfg = cfg.replace({"simulation.duration": settle + span + dt, "simulation.output_step": dt})
+    if normal_force == "series":  # driven by the measured force, the clock aligned on the breakaways
+        if not (operating_point and math.isfinite(mc.wob) and mc.wob > 0 and cfg.has("bit.wob")):
+            raise ConfigError("normal_force", "'series' needs a wob channel and bit.wob in the model")
+        window_drive(ds, window, settle, settle + span + dt)  # long gaps: refused here
+        sim, _, _ = aligned_run(lambda nf: simulate(run_cfg, normal_force=nf),
+                                lambda s: simulated_breakaways(s, settle, tol, **opts), ds, window[0] - settle,
+                                settle + span + dt, mc.breaks, dt)
+    else:
+        sim = simulate(run_cfg)
     sim_window = (settle, settle + span)
     mopts = {"stick_tolerance": tol, "cutoff": cutoff, **opts}
     meas = measured_metrics(ds, window, **mopts)
@@ -106,4 +125,4 @@ def validate(config, ds, window=None, *, signals=None, settle=8.0, stick_toleran
                                  f"(regime: {pred['regime']}); nothing to compare cycle by cycle")
     return Validation(window, mc.wob, meas, pred, errors, wrms, signal_rms(sim, breaks, mc),
                       data_quality(ds, window, **mopts), sim, sim_window, cfg, mcyc, pcyc,
-                      np.asarray(ds["time"].values, float), np.asarray(ds["bit_speed"].values, float))
+                      np.asarray(ds["time"].values, float), np.asarray(ds["bit_speed"].values, float), normal_force)

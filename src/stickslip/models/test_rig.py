@@ -236,8 +236,11 @@ def kernel(record):
 
 
 def variables(p, Y, O):
-    return {"bit_angle": Y[:, PHI], "top_angle": Y[:, PHI] + Y[:, X], "twist": Y[:, X], "bit_speed": Y[:, W1],
-            "top_speed": Y[:, W2], "bit_torque": O[:, 0], "surface_torque": O[:, 1], "current": Y[:, I]}
+    out = {"bit_angle": Y[:, PHI], "top_angle": Y[:, PHI] + Y[:, X], "twist": Y[:, X], "bit_speed": Y[:, W1],
+           "top_speed": Y[:, W2], "bit_torque": O[:, 0], "surface_torque": O[:, 1], "current": Y[:, I]}
+    if p.normal_force is not None:  # the driving force at the run's clock
+        out["wob"] = p.normal_force.at(Y[:, CLOCK])
+    return out
 
 
 DATASET_VARIABLES = (
@@ -249,6 +252,7 @@ DATASET_VARIABLES = (
     Variable("bit_torque", "N*m", "friction torque on the bit"),
     Variable("surface_torque", "N*m", "driving torque at the top"),
     Variable("current", "A", "armature current"),
+    Variable("wob", "N", "brake normal force driving the friction (runs driven by a series)"),
 )
 
 
