@@ -124,3 +124,25 @@ def test_cli_simulate_driven_by_a_measured_file(record, tmp_path, capsys):
     np.testing.assert_allclose(run["wob"].values, np.interp(run.time.values + 3.0, ds.time.values, ds["wob"].values))
     assert main(["simulate", str(model), "--channels", str(mp)]) == 2
     assert "--channels: is an option of --normal-force" in capsys.readouterr().err
+
+
+def test_compare_windows_driven_by_their_measured_force(record, tmp_path, capsys):
+    from stickslip.experiment.compare import compare_bifurcation, experimental_bifurcation
+    from stickslip.experiment.compare_driven import driven_bifurcation
+
+    _path, _cmap, ds = record
+    exp = experimental_bifurcation(ds, "bit.wob", windows=[(6.0, 9.0), (9.0, 12.0), (12.0, 15.0)])
+    num = driven_bifurcation(_truth(), exp, ds, stick_tolerance=exp.attrs.get("stick_tolerance", "4 rpm"),
+                             settle=6.0)
+    np.testing.assert_array_equal(num["bit.wob"].values, exp["bit.wob"].values)  # one point per window
+    assert np.ptp(exp["bit.wob"].values) > 20.0  # windows at different mean forces
+    cmp = compare_bifurcation(exp, num)
+    assert cmp["n_points"] == 3 and cmp["regime_agreement"] == 1.0
+    assert cmp["period_rms"] < 0.01 and cmp["bit_speed_max_rms"] < 0.01  # the truth, driven as measured
+    path, cmap, _ = record
+    mp = write_channel_map(cmap, tmp_path / "map.toml")
+    model = tmp_path / "truth.toml"
+    model.write_text(_truth().to_toml())
+    code = main(["experiment", "compare", str(path), "--channels", str(mp), "--model", str(model), "--vary",
+                 "bit.wob", "--windows", "4", "--settle", "4", "--normal-force", "series"])
+    assert code in (0, 3) and "driven by its measured normal force" in capsys.readouterr().out

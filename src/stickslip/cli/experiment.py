@@ -103,6 +103,9 @@ def register(sub):
     c.add_argument("-o", "--output", metavar="FILE.nc",
                    help="write the experimental diagram here and the model's to FILE_model.nc")
     c.add_argument("--plot", metavar="PNG", help="write both diagrams in one figure")
+    c.add_argument("--normal-force", choices=("mean", "series"), default="mean",
+                   help="'mean': the model swept over constant brake forces (default); 'series' (with --vary bit.wob "
+                        "--windows): the model run for each window, driven by the force measured in it")
     c.set_defaults(func=run_compare)
 
 
@@ -419,13 +422,22 @@ def run_compare(args) -> int:
         lo, hi = float(np.nanmin(x)), float(np.nanmax(x))
         model_values = np.linspace(lo, hi, 21) if hi > lo else np.array([lo])
     span = args.span or (args.windows if args.windows else 4.0)
-    num = numerical_bifurcation(cfg, args.vary, model_values, stick_tolerance=tol, settle=args.settle, span=span,
-                                scale_friction=not args.no_friction_scaling, cutoff=args.cutoff,
-                                sample_rate=float(runs[0].attrs.get("sample_rate", 1000.0)))
+    rate = float(runs[0].attrs.get("sample_rate", 1000.0))
+    if args.normal_force == "series":
+        from ..experiment.compare_driven import driven_bifurcation
+
+        if args.model_values:
+            raise ConfigError("--model-values", "the model runs at the measured windows with --normal-force series")
+        num = driven_bifurcation(cfg, exp, runs, stick_tolerance=tol, settle=args.settle, sample_rate=rate,
+                                 scale_friction=not args.no_friction_scaling, cutoff=args.cutoff)
+    else:
+        num = numerical_bifurcation(cfg, args.vary, model_values, stick_tolerance=tol, settle=args.settle, span=span,
+                                    scale_friction=not args.no_friction_scaling, cutoff=args.cutoff, sample_rate=rate)
     cmp = compare_bifurcation(exp, num)
     _print_points(exp, args.vary)
     print(f"model: {args.model}, {num.sizes[args.vary]} points, stick tolerance {_tol_rpm(tol):.3g} rpm"
-          + (", friction torques scaled with the WOB" if num.attrs.get("friction_scaled_with_wob") else ""))
+          + (", friction torques scaled with the WOB" if num.attrs.get("friction_scaled_with_wob") else "")
+          + (", each window driven by its measured normal force" if num.attrs.get("normal_force") else ""))
     _print_discrepancy(cmp)
     _write_comparison(exp, num, cmp, args)
     measured = [s for s in exp["status"].values.astype(str) if s.startswith("failed")]
