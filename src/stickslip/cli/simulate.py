@@ -66,7 +66,8 @@ def run(args) -> int:
     changes = parse_sets(args.set)
     if changes:
         cfg = cfg.replace(changes)
-    ds = simulate(cfg, normal_force=_drive(args, cfg))
+    drive = _drive(args, cfg)
+    ds = simulate(cfg) if drive is None else simulate(cfg, normal_force=drive)
     status = str(ds.attrs["status"])
     if not status.startswith("failed") and not np.isfinite(ds["bit_speed"].values).any():
         status = "failed: non-finite state"  # nothing finite to report (e.g. a diverging PI loop)

@@ -450,7 +450,8 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
     normal_force : {"mean", "series"}
         ``"series"``: the measured force drives the model, from ``settle`` s before the window on
         the record's clock (:mod:`.drive`), and the friction keys come from the torque normalised
-        to the window's mean force; ``bit.wob`` is then the mean (the reference).
+        to the window's mean force; ``bit.wob`` is then the mean (the reference). The run is not
+        aligned on the measured breakaways (the features are averages over the window).
 
     Returns
     -------

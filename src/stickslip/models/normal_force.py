@@ -17,7 +17,8 @@ system has the clock's constant rate as an unsolvable row), and a driven run goe
 :func:`from_measurement` takes the series from a measured dataset's ``wob`` channel: invalid
 samples (NaN, ``wob_valid`` False) in runs no longer than :data:`~stickslip.experiment.metrics.MAX_GAP`
 are bridged linearly, as the metrics bridge them; a longer run of invalid samples is refused
-(one-line error naming ``wob``), never interpolated through.
+(one-line error naming ``wob``), never interpolated through; a reading below 0 N (a load cell's
+offset) is taken as 0 N, no contact.
 """
 
 from __future__ import annotations

@@ -32,6 +32,7 @@ from ..params import TestRig
 from .._kernel.build import specialise
 from . import register
 from .base import Model, Variable
+from . import normal_force as _nf
 from .normal_force import D_HEAD, D_M, D_REF, TINY, drive_block
 
 PHI, X, W1, W2, I = 0, 1, 2, 3, 4
@@ -39,6 +40,7 @@ CLOCK = 5  # the driven variant's clock (s)
 DRIVEN = 0  # 1: the variant driven by a normal-force series (kernel(record) compiles it)
 NS = 5 + DRIVEN
 NORM_STATES = 5  # the error norm averages over the five physical states (the clock's error is 0)
+KERNEL_DEPENDENCIES = (_nf,)  # the drive block's layout constants (part of the engine's cache key)
 BIT_ANGLE = PHI
 BIT_SPEED = W1
 NOUT = 2  # brake torque on the rotor, motor torque kT·i
