@@ -103,6 +103,9 @@ def register(sub):
     c.add_argument("-o", "--output", metavar="FILE.nc",
                    help="write the experimental diagram here and the model's to FILE_model.nc")
     c.add_argument("--plot", metavar="PNG", help="write both diagrams in one figure")
+    c.add_argument("--normal-force", choices=("mean", "series"), default="mean",
+                   help="'mean': the model swept over constant brake forces (default); 'series' (with --vary bit.wob "
+                        "--windows): the model run for each window, driven by the force measured in it")
     c.set_defaults(func=run_compare)
 
 
@@ -118,6 +121,13 @@ def _output_error_options(i):
                    help="output-error: weight of the --features terms (default 1; each in units of 1 %% of the value)")
     i.add_argument("--bootstrap", type=int, default=0, metavar="N",
                    help="output-error: parametric-bootstrap intervals from N refits")
+    _normal_force_option(i)
+
+
+def _normal_force_option(p):
+    p.add_argument("--normal-force", choices=("mean", "series"), default="mean",
+                   help="brake force of the model: each window's mean measured force (default), or the measured "
+                        "force itself driving the model sample by sample (docs/experiments.md)")
 
 
 def _register_validate(esub):
@@ -131,6 +141,7 @@ def _register_validate(esub):
     v.add_argument("--signals", metavar="S,S,...", help="channels compared cycle by cycle")
     v.add_argument("--settle", type=float, default=8.0, metavar="SECONDS", help="simulated transient (default 8 s)")
     v.add_argument("--plot", metavar="PNG", help="write the measured vs predicted figure")
+    _normal_force_option(v)
     v.set_defaults(func=run_validate)
 
 
@@ -239,7 +250,7 @@ def run_identify(args) -> int:
     window = _one_window(args.window)
     result = identify(ds, cfg, args.fit, window=window, features=features, waveform=args.waveform,
                       stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, settle=args.settle,
-                      start=start or None)
+                      start=start or None, normal_force=args.normal_force)
     w = result.window
     print(f"window          {w[0]:g}–{w[1]:g} s, stick tolerance {result.stick_tolerance * RPM:.3g} rpm, "
           f"{result.measured_cycle['n_cycles']} measured cycles")
@@ -281,7 +292,7 @@ def _run_output_error(args, ds, cfg):
     result = identify_output(ds, cfg, args.fit, windows=windows, local=local, signals=args.signals,
                              settle=args.settle, start=parse_sets(args.start) or None,
                              stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, features=features,
-                             feature_weight=args.feature_weight or 1.0)
+                             feature_weight=args.feature_weight or 1.0, normal_force=args.normal_force)
     if args.bootstrap:
         bootstrap(result, args.bootstrap)
     print(result.summary())
@@ -312,6 +323,9 @@ def _write_output_fit(result, args):
             lines.append(f"#   window {a:g}-{b:g} s: mean brake force {mc.wob:.6g} N, {mc.n_cycles} whole cycles")
     lines.append(f"# chi2/dof {result.chi2_reduced:.4g}; bit.wob below is the first window's; friction follows "
                  "the brake force (`experiment validate`).")
+    lines.append(f"# normal force: {result.normal_force}" + (" (the measured force drove the model: validate with "
+                                                            "--normal-force series)" if result.normal_force == "series"
+                                                            else " (each window's mean)"))
     path = Path(args.output)
     path.parent.mkdir(parents=True, exist_ok=True)
     path.write_text("\n".join(lines) + "\n\n" + result.config.to_toml(), encoding="utf-8")
@@ -325,7 +339,7 @@ def run_validate(args) -> int:
     ds = _read(args.data, args.channels)
     window = _one_window(args.window)
     result = validate(cfg, ds, window, signals=args.signals, settle=args.settle,
-                      stick_tolerance=args.stick_tolerance, cutoff=args.cutoff)
+                      stick_tolerance=args.stick_tolerance, cutoff=args.cutoff, normal_force=args.normal_force)
     print(f"model {args.fitted}, data {args.data}")
     print(result.summary())
     if args.plot:
@@ -408,13 +422,22 @@ def run_compare(args) -> int:
         lo, hi = float(np.nanmin(x)), float(np.nanmax(x))
         model_values = np.linspace(lo, hi, 21) if hi > lo else np.array([lo])
     span = args.span or (args.windows if args.windows else 4.0)
-    num = numerical_bifurcation(cfg, args.vary, model_values, stick_tolerance=tol, settle=args.settle, span=span,
-                                scale_friction=not args.no_friction_scaling, cutoff=args.cutoff,
-                                sample_rate=float(runs[0].attrs.get("sample_rate", 1000.0)))
+    rate = float(runs[0].attrs.get("sample_rate", 1000.0))
+    if args.normal_force == "series":
+        from ..experiment.compare_driven import driven_bifurcation
+
+        if args.model_values:
+            raise ConfigError("--model-values", "the model runs at the measured windows with --normal-force series")
+        num = driven_bifurcation(cfg, exp, runs, stick_tolerance=tol, settle=args.settle, sample_rate=rate,
+                                 scale_friction=not args.no_friction_scaling, cutoff=args.cutoff)
+    else:
+        num = numerical_bifurcation(cfg, args.vary, model_values, stick_tolerance=tol, settle=args.settle, span=span,
+                                    scale_friction=not args.no_friction_scaling, cutoff=args.cutoff, sample_rate=rate)
     cmp = compare_bifurcation(exp, num)
     _print_points(exp, args.vary)
     print(f"model: {args.model}, {num.sizes[args.vary]} points, stick tolerance {_tol_rpm(tol):.3g} rpm"
-          + (", friction torques scaled with the WOB" if num.attrs.get("friction_scaled_with_wob") else ""))
+          + (", friction torques scaled with the WOB" if num.attrs.get("friction_scaled_with_wob") else "")
+          + (", each window driven by its measured normal force" if num.attrs.get("normal_force") else ""))
     _print_discrepancy(cmp)
     _write_comparison(exp, num, cmp, args)
     measured = [s for s in exp["status"].values.astype(str) if s.startswith("failed")]
