@@ -13,9 +13,11 @@ from conftest import RIG
 from stickslip import load_config, simulate
 from stickslip.cli import main
 from stickslip.experiment.channels import write_channel_map
+from stickslip.experiment import uncertainty
 from stickslip.experiment.oefit import bootstrap, identify_output
 from stickslip.experiment.readers import read_measurement
 from stickslip.experiment.synthetic import synthesize, write_measurement
+from stickslip.experiment.uncertainty import PERIOD_TOL, STICK_TOL
 from stickslip.experiment.validate import validate
 
 #: a Pavone brake: friction = coefficient x the measured normal force
@@ -101,16 +103,98 @@ def test_a_key_without_effect_is_not_identifiable(measured, tmp_path):
     assert "NOT identifiable" in r.summary()
 
 
-def test_bootstrap_intervals(measured, tmp_path):
-    path = tmp_path / "run.csv"
+@pytest.fixture(scope="module")
+def short_fit(measured, tmp_path_factory):
+    """Stiffness and inertia fitted on 3 s of the CSV record (5 whole cycles)."""
+    path = tmp_path_factory.mktemp("short") / "run.csv"
     ds = read_measurement(path, write_measurement(measured, path))
-    r = identify_output(ds, _truth(), ["string.stiffness", "rotor.inertia"], windows=(10.0, 13.0))
+    return identify_output(ds, _truth(), ["string.stiffness", "rotor.inertia"], windows=(10.0, 13.0))
+
+
+def test_bootstrap_intervals(short_fit):
+    r = short_fit
     b = bootstrap(r, 4, seed=1)
     for k in r.keys:
         lo, hi = b["interval"][k]
         assert lo <= r.fitted[k] * 1.001 and hi >= r.fitted[k] * 0.999
         assert 0 < b["std"][k] < 0.05 * r.fitted[k]
     assert "bootstrap (4 refits)" in r.summary()
+    # every replicate stick-slips like the record, well inside the tolerances: the result is valid
+    assert b["valid"] and b["reason"] is None and b["unfaithful"] == 0 and b["faithful"] == [True] * 4
+    (n0, period0, stick0), = b["record"]
+    for c in b["replicates"]:
+        assert c["n_cycles"][0] >= n0
+        assert abs(c["period"][0] / period0 - 1) < PERIOD_TOL / 3
+        assert abs(c["stick_fraction"][0] - stick0) < STICK_TOL / 2
+    assert "not valid" not in r.summary()
+
+
+def _large_misfit(rms=3.0):
+    """In place of the fit's residual: a bit-speed misfit of ``rms`` rad/s, correlated over 41
+    samples (as the real rig's model error: 3.2 rad/s RMS against a 0.42 rad/s stick tolerance)."""
+    def errors(prob, x):
+        n = sum(v.size for v in prob.cycles[0].values[prob.cycles[0].signals[0]])
+        e = np.convolve(np.random.default_rng(5).normal(0.0, 1.0, n + 40), np.ones(41), "valid")
+        return [{"bit_speed": rms * e / np.sqrt(np.mean(e**2))}]
+    return errors
+
+
+def test_bootstrap_not_valid_when_the_resampled_misfit_breaks_the_stick_phases(short_fit, monkeypatch):
+    r = short_fit
+    monkeypatch.setattr(uncertainty, "_model_errors", _large_misfit())
+    b = bootstrap(r, 4, seed=1, max_nfev=5)
+    assert b["valid"] is False and b["unfaithful"] == 4 and b["faithful"] == [False] * 4
+    assert set(b["interval"]) == set(r.keys) and b["n"] + b["failed"] == 4  # the refits are still there
+    assert b["reason"].startswith("bootstrap not valid on this record: 4 of 4 replicates do not stick-slip like it")
+    assert "exceeds the stick tolerance" in b["reason"] and "quote the spread over several windows" in b["reason"]
+    text = r.summary()
+    assert b["reason"] in text.splitlines()
+    assert "bootstrap (4 refits) 95 % intervals" not in text
+
+
+def test_cli_says_the_bootstrap_is_not_valid(measured, tmp_path, capsys, monkeypatch):
+    path = tmp_path / "run.csv"
+    cmap_path = write_channel_map(write_measurement(measured, path), tmp_path / "map.toml")
+    model = tmp_path / "model.toml"
+    model.write_text(_truth().to_toml())
+    monkeypatch.setattr(uncertainty, "_model_errors", _large_misfit())
+    code = main(["experiment", "identify", str(path), "--channels", str(cmap_path), "--model", str(model),
+                 "--method", "output-error", "--fit", "string.stiffness,rotor.inertia", "--window", "10:13",
+                 "--bootstrap", "2", "-o", str(tmp_path / "fitted.toml")])
+    out = capsys.readouterr().out
+    assert code == 0
+    assert "bootstrap not valid on this record: 2 of 2 replicates" in out and "95 % intervals" not in out
+
+
+def _check(faithful, lost=()):
+    return {"n_cycles": [10], "period": [0.36], "stick_fraction": [0.1], "lost": list(lost), "faithful": faithful}
+
+
+def test_bootstrap_validity_threshold(short_fit):
+    prob, _ = short_fit._problem
+    record = [(10, 0.36, 0.1)]
+    ok = uncertainty._validity([_check(True)] * 18 + [_check(False, ["cycles"])] * 2, record, prob, [{}])
+    assert ok["valid"] and ok["unfaithful"] == 2 and ok["reason"] is None  # 10 %: still valid
+    bad = uncertainty._validity([_check(True)] * 17 + [_check(False, ["cycles", "period"])] * 3, record, prob, [{}])
+    assert not bad["valid"] and bad["lost"] == {"cycles": 3, "period": 3, "stick_fraction": 0}
+    assert bad["reason"].startswith("bootstrap not valid on this record: 3 of 20 replicates")
+    assert "3 lost cycles" in bad["reason"]
+
+
+def test_faithfulness_of_a_constructed_replicate(short_fit):
+    """A replicate that lost cycles, or whose period or stick fraction moved, is not faithful."""
+    import dataclasses
+
+    prob, _ = short_fit._problem
+    mc = prob.cycles[0]
+    record = uncertainty._record_features(prob, short_fit.measured)
+    same = uncertainty._faithfulness(prob, [(short_fit.measured[0], mc)], record)
+    assert same["faithful"] and same["lost"] == []
+    fewer = dataclasses.replace(mc, n_cycles=mc.n_cycles - 2)  # 3 of 5 whole cycles
+    assert uncertainty._faithfulness(prob, [(short_fit.measured[0], fewer)], record)["lost"] == ["cycles"]
+    faster = short_fit.measured[0].assign_coords(time=short_fit.measured[0]["time"] * 0.95)  # period 5 % shorter
+    c = uncertainty._faithfulness(prob, [(faster, mc)], record)
+    assert "period" in c["lost"] and not c["faithful"]
 
 
 MC_SEEDS = range(100, 106)
@@ -149,6 +233,7 @@ def test_bootstrap_has_the_spread_of_independent_records_and_covers_them(indepen
     for j, r in enumerate(fits):
         b = bootstrap(r, 6, seed=j)
         assert b["n"] == 6 and b["failed"] == 0
+        assert b["valid"] and b["faithful"] == [True] * 6
         offsets.append([np.log(b["samples"][k] / r.fitted[k]) for k in TRUTH])
         for k, v in TRUTH.items():
             lo, hi = b["interval"][k]

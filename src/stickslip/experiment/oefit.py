@@ -118,15 +118,26 @@ class OutputFit:
         for k, vals in self.local.items():
             lines.append(f"{k:<{width}}  per window: {', '.join(f'{v:.5g}' for v in vals)}")
         if self.bootstrap:
-            lines.append(f"bootstrap ({self.bootstrap['n']} refits) 95 % intervals:")
-            for k in self.keys:
-                lo, hi = self.bootstrap["interval"][k]
-                lines.append(f"  {k:<{width}}  [{lo:.6g}, {hi:.6g}]")
+            lines += self._bootstrap_lines(width)
         for (t0, t1), rms in zip(self.windows, self.signal_rms):
             lines.append(f"rms misfit {t0:g}–{t1:g} s: " + ", ".join(f"{k} {v:.3g}" for k, v in rms.items()))
         lines.append(f"chi2/dof {self.chi2_reduced:.3g}, {self.nfev} model runs, {self.seconds:.1f} s"
                      + ("" if self.success else f" (not converged: {self.message})"))
         return "\n".join(lines)
+
+    def _bootstrap_lines(self, width) -> list:
+        """The bootstrap's intervals, or the one line saying why it is not valid on this record
+        (its replicates do not stick-slip like the record: :func:`~.uncertainty.bootstrap`)."""
+        b = self.bootstrap
+        if not b.get("valid", True):
+            return [b["reason"]]
+        lines = [f"bootstrap ({b['n']} refits) 95 % intervals:"]
+        for k in self.keys:
+            lo, hi = b["interval"][k]
+            lines.append(f"  {k:<{width}}  [{lo:.6g}, {hi:.6g}]")
+        if b.get("unfaithful"):
+            lines.append(f"  ({b['unfaithful']} of {len(b['faithful'])} replicates did not stick-slip like the record)")
+        return lines
 
 
 # ---------------------------------------------------------------------------------------------

@@ -6,7 +6,8 @@
 * :func:`_profile_effect` — does halving or doubling a key alone raise χ² by more than the 95 %
   χ²₁ quantile? A key that changes nothing does not.
 * :func:`bootstrap` — parametric bootstrap: refits on records resimulated from the fitted model
-  through the measurement chain.
+  through the measurement chain, each replicate checked against the record (:func:`_faithfulness`:
+  does it still stick-slip like the record?); too many that do not make the result not valid.
 """
 
 from __future__ import annotations
@@ -24,6 +25,17 @@ PROFILE_STEP = math.log(2.0)
 PHASES = 8
 ANGLE_CHANNELS = ("bit_angle", "top_angle")
 CHI2_95 = 3.841458820694124
+#: a replicate is faithful to the record (:func:`_faithfulness`) when it keeps this share of the
+#: record's whole cycles (and never needs more than all but one: the replicate's cycles fall at
+#: another phase in the window), its period within PERIOD_TOL (relative) of the record's and its
+#: stick fraction within STICK_TOL (absolute) — the σ of the fit's feature terms, 1 % and 0.01. On
+#: the synthetic tests' replicates (96 of them, 9 records) the largest differences are 0.15 % and
+#: 0.0031: 7 and 3 times inside.
+KEEP_CYCLES = 0.8
+PERIOD_TOL = 0.01
+STICK_TOL = 0.01
+#: more than this share of unfaithful replicates and the bootstrap is not valid on the record
+MAX_UNFAITHFUL = 0.10
 
 
 def _profile_effect(prob, x, rows, s2):
@@ -94,13 +106,22 @@ def bootstrap(result, n=20, *, seed=0, max_nfev=None) -> dict:
     weights re-estimated). The encoder quantisation repeats nearly identically from cycle to cycle,
     so it does not average out over cycles: its spread comes from the zero and the phase.
 
+    Each replicate is checked against the record before it is refitted (:func:`_faithfulness`): a
+    replicate that loses whole cycles, or whose period or stick fraction differs from the record's,
+    does not stick-slip like the record — typically because the resampled model error, added
+    anywhere in the cycle, exceeds the stick tolerance in the stick phases — and its refit chases
+    features the record does not have. With more than :data:`MAX_UNFAITHFUL` of them the result is
+    not valid (``valid`` False, ``reason`` says why): quote the spread over several windows instead.
+
     Returns (and stores in ``result.bootstrap``) ``{"n", "failed", "samples": {key: array},
-    "interval": {key: (lo, hi)}, "basic", "percentile", "bias", "std"}``: ``interval`` is the 95 %
+    "interval": {key: (lo, hi)}, "basic", "percentile", "bias", "std", "valid", "reason",
+    "faithful", "unfaithful", "lost", "replicates", "record"}``: ``interval`` is the 95 %
     Student-t prediction interval of :func:`_summary` (the refits' mean offset from the estimate,
     ``bias``, taken out); ``basic`` (reverse-percentile) and ``percentile`` need many more refits
-    than are affordable to reach 95 %; ``std`` the refits' standard deviation (SI).
+    than are affordable to reach 95 %; ``std`` the refits' standard deviation (SI); the rest from
+    :func:`_validity` (``faithful`` one flag per replicate, in order).
     """
-    from ..errors import ConfigError, DataError, StickSlipError
+    from ..errors import ConfigError, DataError
 
     if isinstance(n, bool) or not isinstance(n, (int, np.integer)) or n < 2:
         raise ConfigError("bootstrap", f"needs a whole number of at least 2 refits, got {n!r}")
@@ -110,21 +131,39 @@ def bootstrap(result, n=20, *, seed=0, max_nfev=None) -> dict:
                         for k in prob.local])
     rng = np.random.default_rng(seed)
     errors = _model_errors(prob, x_hat)
-    draws, failed = [], 0
-    for _ in range(int(n)):
-        try:
-            p = _replicate_problem(prob, x_hat, result.measured, rng, errors)
-            x = _refit(p, x_hat, int(max_nfev or prob.max_nfev), diff_step)
-        except StickSlipError:
-            failed += 1  # e.g. a replicate whose noise hides the stick phases
-            continue
-        draws.append(x[: len(prob.shared)])
+    record = _record_features(prob, result.measured)
+    draws, failed, checks = _refits(prob, x_hat, result.measured, int(n), rng, errors, record,
+                                    int(max_nfev or prob.max_nfev), diff_step)
     if len(draws) < 2:
         raise DataError("bootstrap", f"{failed} of {n} refits failed: no bootstrap interval")
     out = _summary(prob, x_hat, np.array(draws), result)
     out["failed"] = failed
+    out.update(_validity(checks, record, prob, errors))
     result.bootstrap = out
     return out
+
+
+def _refits(prob, x_hat, runs, n, rng, errors, record, max_nfev, diff_step):
+    """``n`` replicates made, each checked (:func:`_faithfulness`) and refitted: the refits'
+    shared log-parameters, how many failed, and each replicate's check, in order."""
+    from ..errors import StickSlipError
+
+    draws, failed, checks = [], 0, []
+    for _ in range(n):
+        try:
+            made = _replicate_records(prob, x_hat, runs, rng, errors)
+        except StickSlipError:  # e.g. a replicate whose noise hides the stick phases: no cycles
+            failed += 1
+            checks.append(_unmeasurable(len(prob.cycles)))
+            continue
+        checks.append(_faithfulness(prob, made, record))
+        try:
+            x = _refit(_problem_on(prob, made), x_hat, max_nfev, diff_step)
+        except StickSlipError:
+            failed += 1
+            continue
+        draws.append(x[: len(prob.shared)])
+    return draws, failed, checks
 
 
 def _refit(p, x_hat, max_nfev, diff_step):
@@ -167,15 +206,105 @@ def _summary(prob, x_hat, draws, result) -> dict:
             "std": {k: float(np.std(v, ddof=1)) for k, v in samples.items()}}
 
 
+# ---------------------------------------------------------------------------------------------
+# is each replicate like the record?
+
+
+def _features(prob, ds, mc) -> tuple:
+    """``(whole cycles, period, stick fraction)`` of a window measured as the fit measures it
+    (:func:`~.metrics.measured_metrics` at its cycles' stick tolerance); NaN where it fails."""
+    from ..errors import StickSlipError
+    from .metrics import measured_metrics
+
+    try:
+        m = measured_metrics(ds, mc.window, stick_tolerance=mc.tolerance, cutoff=prob.cutoff, **prob.opts)
+    except StickSlipError:
+        return int(mc.n_cycles), math.nan, math.nan
+    return int(mc.n_cycles), float(m["period"]), float(m["stick_fraction"])
+
+
+def _record_features(prob, runs) -> list:
+    """Per window: :func:`_features` of the record."""
+    return [_features(prob, runs[w], mc) for w, mc in enumerate(prob.cycles)]
+
+
+def _faithfulness(prob, made, record) -> dict:
+    """Does a replicate stick-slip like the record? Per window its whole cycles (at least
+    :data:`KEEP_CYCLES` of the record's, or all but one), period (within :data:`PERIOD_TOL`) and
+    stick fraction (within :data:`STICK_TOL`): ``{"n_cycles", "period", "stick_fraction"}`` (per
+    window), ``lost`` (which of the three failed in some window) and ``faithful``."""
+    got = [_features(prob, syn, mc) for syn, mc in made]
+    lost = set()
+    for (n, period, stick), (n0, period0, stick0) in zip(got, record):
+        if n < min(n0 - 1, math.ceil(KEEP_CYCLES * n0)):
+            lost.add("cycles")
+        if math.isfinite(period0) and not abs(period / period0 - 1.0) <= PERIOD_TOL:  # NaN: not measured
+            lost.add("period")
+        if math.isfinite(stick0) and not abs(stick - stick0) <= STICK_TOL:
+            lost.add("stick_fraction")
+    return {"n_cycles": [g[0] for g in got], "period": [g[1] for g in got], "stick_fraction": [g[2] for g in got],
+            "lost": sorted(lost), "faithful": not lost}
+
+
+def _unmeasurable(n_windows) -> dict:
+    """The :func:`_faithfulness` entry of a replicate whose cycles could not be cut at all."""
+    return {"n_cycles": [0] * n_windows, "period": [math.nan] * n_windows,
+            "stick_fraction": [math.nan] * n_windows, "lost": ["cycles", "period", "stick_fraction"],
+            "faithful": False}
+
+
+def _validity(checks, record, prob, errors) -> dict:
+    """The bootstrap's verdict from its replicates' :func:`_faithfulness`: ``valid`` unless more
+    than :data:`MAX_UNFAITHFUL` of them are unfaithful; ``reason`` the line saying why (None when
+    valid); ``faithful`` the flag per replicate, ``unfaithful`` their count, ``lost`` how many
+    replicates lost each of cycles, period and stick fraction, ``replicates`` the checks,
+    ``record`` the record's ``(whole cycles, period, stick fraction)`` per window."""
+    n = len(checks)
+    bad = sum(not c["faithful"] for c in checks)
+    lost = {k: sum(k in c["lost"] for c in checks) for k in ("cycles", "period", "stick_fraction")}
+    valid = bad <= MAX_UNFAITHFUL * n
+    reason = None
+    if not valid:
+        what = ", ".join(f"{v} {label}" for v, label in zip(lost.values(), (
+            "lost cycles", f"period off by more than {100 * PERIOD_TOL:g} %",
+            f"stick fraction off by more than {STICK_TOL:g}")) if v)
+        reason = (f"bootstrap not valid on this record: {bad} of {n} replicates do not stick-slip like it "
+                  f"({what}; {_cause(prob, errors)}); quote the spread over several windows")
+    return {"valid": bool(valid), "reason": reason, "faithful": [c["faithful"] for c in checks],
+            "unfaithful": int(bad), "lost": lost, "replicates": checks, "record": record}
+
+
+def _cause(prob, errors) -> str:
+    """The likely cause of unfaithful replicates, for :func:`_validity`'s line."""
+    speed = [e["bit_speed"] for e in errors if "bit_speed" in e]
+    if speed:
+        rms = float(np.sqrt(np.mean(np.concatenate(speed) ** 2)))
+        tol = max(mc.tolerance for mc in prob.cycles)
+        return (f"the resampled model error, {rms:.2g} rad/s RMS on the bit speed, exceeds the stick tolerance "
+                f"{tol:.2g} rad/s")
+    if any(errors):
+        return "the resampled model error exceeds the stick tolerance"
+    return "the record's noise, resimulated, changes its stick phases"
+
+
 def _replicate_problem(prob, x, runs, rng, errors):
     """The fit's problem on a replicate of every window, set up as :func:`~.oefit._setup` did."""
+    return _problem_on(prob, _replicate_records(prob, x, runs, rng, errors))
+
+
+def _replicate_records(prob, x, runs, rng, errors):
+    """A replicate of every window (:func:`_replicate`): ``[(record, MeasuredCycles)]``."""
+    return [_replicate(prob, x, w, runs[w], rng, errors[w]) for w in range(len(prob.cycles))]
+
+
+def _problem_on(prob, made):
+    """The fit's problem on the replicate records ``made``, set up as :func:`~.oefit._setup` did."""
     import copy
 
     from .compare import _point_changes
     from .metrics import measured_metrics
 
     p = copy.copy(prob)
-    made = [_replicate(prob, x, w, runs[w], rng, errors[w]) for w in range(len(prob.cycles))]
     p.cycles = [mc for _syn, mc in made]
     p.tolerances = [mc.tolerance for mc in p.cycles]
     p.weights = [dict.fromkeys(mc.signals, 1.0) for mc in p.cycles]
