@@ -695,11 +695,12 @@ def _basin(P, tw, tT, mode, y, ye, J, sc, idx, n):
 
 @njit(cache=True, error_model="numpy")
 def _near_equilibrium(P, tw, tT, mode, y, sc, tau, yeq):
-    """0 if y lies in a certified basin of a linearly stable equilibrium that still slips
-    (:func:`_basin`), or within 1e-3 of its scales (deep in its linear region, for models that give
-    no bound); the equilibrium is written into yeq. Otherwise the time (s) to wait before looking
-    again: the decay time to that distance predicted by the slowest eigenvalue, or a quarter of the
-    settling time when there is no stable equilibrium."""
+    """−1 if y lies in a certified basin of a linearly stable equilibrium that still slips
+    (:func:`_basin`: the run converges to it), 0 if within 1e-3 of its scales (deep in its linear
+    region, for models that give no bound: to be verified stationary); the equilibrium is written
+    into yeq. Otherwise the time (s) to wait before looking
+    again: the decay time to the nearer of the two predicted by the slowest eigenvalue, or a quarter
+    of the settling time when there is no stable equilibrium."""
     idx = np.empty(NS, dtype=np.int64)
     n = dynamic_states(P, idx)
     ok, ye, J = _newton(P, tw, tT, mode, y, sc, tau, idx, n)
@@ -719,10 +720,11 @@ def _near_equilibrium(P, tw, tT, mode, y, sc, tau, yeq):
     if dev <= 1e-3 or V < rho:
         yeq[:] = ye
         yeq[BIT_ANGLE] = y[BIT_ANGLE]
-        return 0.0
-    if rho > 0.0:  # V decays like the deviation squared
-        return max(0.45 * math.log(V / rho) / -slow, tau)
-    return max(0.9 * math.log(dev / 1e-3) / -slow, tau)
+        return -1.0 if V < rho else 0.0
+    wait = 0.9 * math.log(dev / 1e-3) / -slow
+    if rho > 0.0:  # whichever comes first (V decays like the deviation squared)
+        wait = min(wait, 0.45 * math.log(V / rho) / -slow)
+    return max(wait, tau)
 
 
 @njit(cache=True, error_model="numpy")
@@ -1107,6 +1109,16 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                     break
             if quasi:
                 wait = _near_equilibrium(P, tw, tT, mode, y, sc, tau, ystar)
+                if wait < 0.0:
+                    # in a certified basin: the run tends to this equilibrium, an exact one (Newton
+                    # to 1e-13); integrating on from it would only test the integrator's stability at
+                    # large steps (at loose rtol its step control circles the stability boundary,
+                    # an oscillation of rtol's order)
+                    y[:] = ystar
+                    _set_steady(res, ystar[BIT_SPEED], t, RG_STEADY)
+                    converged = True
+                    status = ST_CONVERGED
+                    break
                 if wait == 0.0:
                     y[:] = ystar
                     _rhs(P, tw, tT, mode, y, K, ROW0)
