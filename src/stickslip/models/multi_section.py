@@ -14,6 +14,9 @@ with ``d_i`` the mud damping of the string lumped on node i, ``c_e = β k_e`` th
 (stiffness proportional, ``β = 2ξ/ω1`` so that the first mode has the damping ratio ξ), and
 ``T_wall`` the regularised Coulomb contact with the borehole wall. The bit is exact: stuck/slipping
 modes switched at located events by the engine, with the friction laws of :mod:`.._kernel.friction`.
+The bit node's own wall contact is no regularised band but part of the bit's exact law: its static
+limit is added to the bit's static limit, its sliding torque to the bit's sliding torque (two
+Coulomb contacts on one node stick and slip together), so ``T_wall,N = 0`` above.
 
 The top drive is the shared component :mod:`.top_drive` (every mode: speed, torque, pi,
 soft_torque, z_torque, linear; max_torque, max_torque_rate), exactly as in the 2-DOF model: it sees
@@ -48,8 +51,8 @@ from ._multi_section_build import SCHEMA, MultiSection, build
 from .base import Model, Variable
 
 # ---- scalar parameters; then the top-drive block, the friction block and the per-node/element arrays
-NEL, C_BIT, EPS, TAU, TREF, KTOT, JB, CSUM, TSMIN, C_TOP = range(10)
-TD0 = 10  # top-drive block (models.top_drive)
+NEL, C_BIT, EPS, TAU, TREF, KTOT, JB, CSUM, TSMIN, C_TOP, WS_BIT, WD_BIT = range(12)
+TD0 = 12  # top-drive block (models.top_drive)
 F0 = TD0 + td.NTD
 A0 = F0 + NF  # start of the arrays
 TOP_TORQUE, TOP_SPEED, TOP_PI = td.MODE_TORQUE, td.MODE_SPEED, td.MODE_PI
@@ -69,7 +72,8 @@ NORM_STATES = 2 * 1 + 3  # the error norm's average: over 2N + 3 states, as befo
 
 def offsets(n):
     """Offsets in ``P`` of the node inertias (n+1), element stiffnesses (n), element dampings (n),
-    node mud dampings (n+1), node wall static and dynamic torques (n+1 each); and NP."""
+    node mud dampings (n+1), node wall static and dynamic torques (n+1 each: the regularised contact;
+    the bit node's entries are 0, its contact is the bit's, ``P[WS_BIT]`` and ``P[WD_BIT]``); and NP."""
     oj = A0
     ok = oj + n + 1
     oc = ok + n
@@ -118,10 +122,11 @@ def drive_torque(P, y, ts):
 
 @njit(cache=True, inline="always", error_model="numpy")
 def static_torque(P):
-    """The bit's static limit (N·m), never below ``P[TSMIN]`` (1e-12 of the torque scale, at least
-    1e-9 N·m): with a zero limit (bit off bottom) a stuck bit under zero torque would break away and
-    re-stick at the same instant, for ever; the floor lets it break away once its torque grows."""
-    return max(_static(P, F0), P[TSMIN])
+    """The bit node's static limit (N·m): the bit's plus the static wall contact of the bit node
+    (``P[WS_BIT]``), never below ``P[TSMIN]`` (1e-12 of the torque scale, at least 1e-9 N·m): with a
+    zero limit (bit off bottom) a stuck bit under zero torque would break away and re-stick at the
+    same instant, for ever; the floor lets it break away once its torque grows."""
+    return max(_static(P, F0) + P[WS_BIT], P[TSMIN])
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -132,8 +137,30 @@ def stuck_torque(P, tw, tT, y):
 
 
 @njit(cache=True, error_model="numpy")
+def node_friction(P, tw, tT, mode, y):
+    """Friction torque on the bit node (N·m): stuck, the torque it holds; slipping in direction s, the
+    bit's law plus the bit node's sliding wall contact, ``s · (T_dyn(|ω_N|) + P[WD_BIT])``."""
+    t = contact_torque(P, F0, tw, tT, mode, y[2 * int(P[NEL]) + 1], stuck_torque(P, tw, tT, y))
+    if mode != STUCK and P[WD_BIT] != 0.0:
+        t += P[WD_BIT] if mode > 0 else -P[WD_BIT]
+    return t
+
+
+@njit(cache=True, error_model="numpy")
 def bit_torque(P, tw, tT, mode, y):
-    return contact_torque(P, F0, tw, tT, mode, y[2 * int(P[NEL]) + 1], stuck_torque(P, tw, tT, y))
+    """The bit's own share of the bit node's friction (N·m): slipping, its law; stuck, the held torque
+    shared with the bit node's wall contact in proportion to their static limits."""
+    held = stuck_torque(P, tw, tT, y)
+    if mode == STUCK and P[WS_BIT] > 0.0:
+        ts = _static(P, F0)
+        return held * ts / (ts + P[WS_BIT])
+    return contact_torque(P, F0, tw, tT, mode, y[2 * int(P[NEL]) + 1], held)
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _bit_sliding(P, tw, tT, w):
+    """The bit node's friction in steady rotation at w ≠ 0 (N·m, signed), 0 at w = 0."""
+    return math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)) + P[WD_BIT], w) if w != 0.0 else 0.0
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -160,7 +187,7 @@ def rhs(P, tw, tT, mode, y, D, j):
             if mode == STUCK:
                 D[j, w0 + n] = 0.0
                 continue
-            net -= P[C_BIT] * wi + bit_torque(P, tw, tT, mode, y)
+            net -= P[C_BIT] * wi + node_friction(P, tw, tT, mode, y)
         D[j, w0 + i] = net / P[oj + i]
     D[j, 0] = 0.0 if mode == STUCK else y[w0 + n]
 
@@ -214,7 +241,7 @@ def speed_range(P, tw, tT):
 def _steady_top(P, tw, tT, w):
     """At steady rotation w: (τ_0, the torque the top node's own losses take, d_0 ω + C_top ω + T_wall,0)."""
     n, oj, ok, oc, od, os_, odyn = _layout(P)
-    tau = (math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)), w) if w != 0.0 else 0.0) + P[C_BIT] * w
+    tau = _bit_sliding(P, tw, tT, w) + P[C_BIT] * w
     for i in range(n, 0, -1):
         tau += P[od + i] * w + wall_torque(P[os_ + i], P[odyn + i], P[EPS], w)
     return tau, (P[od] + P[C_TOP]) * w + wall_torque(P[os_], P[odyn], P[EPS], w)
@@ -227,7 +254,8 @@ def speed_balance(P, tw, tT, w):
         wall = 0.0
         for i in range(n + 1):
             wall += wall_torque(P[os_ + i], P[odyn + i], P[EPS], w)
-        return td.saturate(P, TD0, P[TD0 + td.T_T]) - P[CSUM] * w - dynamic_torque(P, F0, tw, tT, abs(w)) - wall
+        return (td.saturate(P, TD0, P[TD0 + td.T_T]) - P[CSUM] * w - (dynamic_torque(P, F0, tw, tT, abs(w)) + P[WD_BIT])
+                - wall)
     ts, losses = _steady_top(P, tw, tT, w)
     ge, gt = td.steady_gains(P, TD0)
     return td.saturate(P, TD0, ge * (td.speed(P, TD0) - w) + gt * ts) - losses - ts
@@ -241,7 +269,7 @@ def fill_steady(P, tw, tT, w, y):
         y[i] = 0.0
     for i in range(n + 1):
         y[n + 1 + i] = w
-    tau = (math.copysign(dynamic_torque(P, F0, tw, tT, abs(w)), w) if w != 0.0 else 0.0) + P[C_BIT] * w
+    tau = _bit_sliding(P, tw, tT, w) + P[C_BIT] * w
     for i in range(n, 0, -1):
         tau += P[od + i] * w + wall_torque(P[os_ + i], P[odyn + i], P[EPS], w)
         y[i] = tau / P[ok + i - 1]
@@ -302,11 +330,21 @@ def pack(p: MultiSection, n: int):
     J = np.array(p.node_inertia, dtype=float)
     if p.top_mode == "speed":
         J[..., 0] = np.where(np.isfinite(J[..., 0]) & (J[..., 0] > 0), J[..., 0], 1.0)  # never divided by
+    ws, wd = _wall_above_the_bit(p.wall_static), _wall_above_the_bit(p.wall_dynamic)
+    P[:, WS_BIT], P[:, WD_BIT] = np.asarray(p.wall_static)[..., -1], np.asarray(p.wall_dynamic)[..., -1]
     for off, arr in ((oj, J), (ok, p.stiffness), (oc, p.structural_damping), (od, p.mud_damping),
-                     (os_, p.wall_static), (odyn, p.wall_dynamic)):
+                     (os_, ws), (odyn, wd)):
         m = np.shape(arr)[-1]
         P[:, off:off + m] = arr
     return P, tw, tT
+
+
+def _wall_above_the_bit(per_node):
+    """The regularised wall contact per node: the bit node's is 0, given to the bit's exact law
+    (``P[WS_BIT]``, ``P[WD_BIT]``), so that no regularised band acts where the bit sticks."""
+    a = np.array(per_node, dtype=float)
+    a[..., -1] = 0.0
+    return a
 
 
 def variables(p, Y, O):
