@@ -1,6 +1,8 @@
-"""An independent reference for the multi-section string with a Z-Torque or PI top drive: scipy's
-DOP853, event-driven at the bit, written again from the equations of motion (no kernel or
-``stickslip.system`` function; only parameter values from ``load_config(...).params`` and the config).
+"""Independent references for the multi-section string: scipy's DOP853, event-driven, written again
+from the equations of motion (no kernel or ``stickslip.system`` function; only parameter values from
+``load_config(...).params`` and the config). :func:`reference_run`: a Z-Torque or PI top drive, exact
+stick/slip at the bit, no wall contact. :func:`wall_node_run`: exact Coulomb wall contact on one
+inner node (stick/slip events there), top speed imposed, the bit free.
 
 Nodes 0 (top) … N (bit), elements e = 0 … N−1 between nodes e and e+1; no wall contact::
 
@@ -103,3 +105,76 @@ def reference_run(config, t_eval, *, rtol=1e-12):
             s = 0 if abs(hold(y)) <= Ts else int(np.sign(hold(y)))
         t = t_stop
     return np.concatenate(out), np.concatenate(modes)
+
+
+# ------------------------------------------------------------------ exact wall contact on one node
+def _wall_node_rhs(p, j, s):
+    """rhs(t, y) of the string with the top speed imposed, the bit free (no bit friction) and exact
+    Coulomb wall contact on node ``j`` only, in its mode s (0 stuck: ω_j = 0; ±1 slipping).
+    State ``(x_0 … x_{N−1}, ω_1 … ω_N)``; and the torque the stuck node holds, ``τ_{j−1} − τ_j``."""
+    n = int(p.elements)
+    k, c = np.ravel(p.stiffness), np.ravel(p.structural_damping)
+    J, d = np.ravel(p.node_inertia), np.ravel(p.mud_damping)
+    W, Cbit, wd = float(p.surface_speed), float(p.bit_damping), float(np.ravel(p.wall_dynamic)[j])
+
+    def torques(y):
+        w = np.concatenate([[W], y[n:]])
+        return w, k * y[:n] + c * (w[:-1] - w[1:])
+
+    def rhs(t, y):
+        w, tau = torques(y)
+        dw = np.zeros(n + 1)
+        dw[1:n] = (tau[:-1] - tau[1:] - d[1:n] * w[1:n]) / J[1:n]
+        dw[n] = (tau[-1] - (d[n] + Cbit) * w[n]) / J[n]
+        dw[j] = 0.0 if s == 0 else dw[j] - s * wd / J[j]
+        return np.concatenate([w[:-1] - w[1:], dw[1:]])
+
+    def hold(y):
+        _, tau = torques(y)
+        return tau[j - 1] - tau[j]
+
+    return rhs, hold, n
+
+
+def wall_node_run(config, j, t_eval, *, rtol=1e-11):
+    """Event-driven DOP853 run from rest of a string whose only friction is exact Coulomb wall contact
+    on the inner node ``j`` (static ``wall_static[j]``, sliding ``wall_dynamic[j]``), top speed imposed:
+    ``(node speeds ω_0 … ω_N at t_eval (m, N+1), modes of node j (m,))``."""
+    p = stickslip.load_config(config).params
+    assert p.top_mode == "speed" and 0 < j < int(p.elements)
+    ws = float(np.ravel(p.wall_static)[j])
+    assert np.sum(p.wall_static) == ws, "the wall contact must sit on node j alone"
+    n = int(p.elements)
+    t_eval = np.asarray(t_eval, float)
+    y, t, s = np.zeros(2 * n), 0.0, 0
+    scale = max(abs(float(p.surface_speed)), 1e-3)
+    atol = rtol * np.concatenate([np.full(n, ws / float(p.series_stiffness)), np.full(n, scale)])
+    out, modes = [], []
+    while t < t_eval[-1]:
+        rhs, hold, _ = _wall_node_rhs(p, j, s)
+        if s == 0:
+            def switch(t, y):
+                return abs(hold(y)) - ws
+            switch.direction = 1
+        else:
+            def switch(t, y, s=s):
+                return s * y[n + j - 1]
+            switch.direction = -1
+        switch.terminal = True
+        sol = solve_ivp(rhs, (t, t_eval[-1]), y, method="DOP853", rtol=rtol, atol=atol, events=[switch],
+                        dense_output=True)
+        assert sol.status >= 0, sol.message
+        stopped = sol.status == 1
+        t_stop = sol.t_events[0][0] if stopped else sol.t[-1]
+        take = t_eval[(t_eval >= t) & (t_eval <= t_stop)] if not out else t_eval[(t_eval > t) & (t_eval <= t_stop)]
+        out.append(sol.sol(take).T)
+        modes.append(np.full(take.size, s))
+        y = sol.y_events[0][0].copy() if stopped else sol.y[:, -1]
+        if stopped and s == 0:
+            s = int(np.sign(hold(y)))
+        elif stopped:
+            y[n + j - 1] = 0.0
+            s = 0 if abs(hold(y)) <= ws else int(np.sign(hold(y)))
+        t = t_stop
+    Y = np.concatenate(out)
+    return np.concatenate([np.full((Y.shape[0], 1), float(p.surface_speed)), Y[:, n:]], axis=1), np.concatenate(modes)

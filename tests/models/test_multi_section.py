@@ -1,6 +1,6 @@
 """The multi-section string against closed forms: continuous two-section modes (and their order of
 convergence), the torsional wave's travel time, the 2-DOF model as its one-element case, exact
-stick/slip at the bit, the wall-contact break-off torque, and the regularisation error.
+stick/slip at the bit, and the shared top drive (wall contact: test_multi_section_contact.py).
 
 Element counts are kept to a few values (1, 3, and the well's 101 at 25 m) so that the suite compiles
 few engines (one per element count, cached by numba).
@@ -167,76 +167,6 @@ def test_three_element_string_sticks_exactly_and_independently_of_the_output_ste
     assert a["regime"] == "stick-slip"
     for key in ("period", "bit_speed_max", "stick_fraction"):
         assert a[key] == pytest.approx(b[key], rel=1e-12)
-
-
-# ------------------------------------------------------------------ wall contact
-def _lying(mu_s, mu_d, inc, *, elements=3, length="1000 m", eps=None, top_speed="5 rpm", duration="12 s"):
-    contact = {"static_friction_coefficient": mu_s, "dynamic_friction_coefficient": mu_d,
-               "mud_density": "1200 kg/m^3", "survey": inc}
-    if eps is not None:
-        contact["regularization_speed"] = eps
-    return {"model": "multi_section", "section": [dict(PIPE, length=length)], "discretization": {"elements": elements},
-            "top_drive": {"mode": "speed", "speed": top_speed}, "bit": {"radius": "0.108 m", "wob": 0.0},
-            "friction": {"law": "pavone", "static_coefficient": 0.8, "dynamic_coefficient": 0.5, "decay": 0.9},
-            "contact": contact, "simulation": {"duration": duration, "output_step": "2 ms", "rtol": 1e-8}}
-
-
-def test_break_off_torque_of_a_string_lying_in_a_60_degree_hole():
-    """Rotated slowly from rest, the bit moves once the surface torque reaches ∫ μ·w·sin(inc)·r dx."""
-    cfg = _lying(0.3, 0.3, [["0 m", "60 deg"], ["1000 m", "60 deg"]], top_speed="1 rpm", duration="40 s")
-    c = ss.load_config(cfg)
-    od, id_, rho = (c.get(f"section[0].{k}") for k in ("outer_diameter", "inner_diameter", "density"))
-    w = rho * 9.80665 * math.pi / 4 * (od ** 2 - id_ ** 2) * (1 - 1200 / rho)  # buoyed weight per length
-    T_bo = 0.3 * w * math.sin(math.radians(60)) * od / 2 * 1000.0
-    assert float(np.sum(c.params.wall_static)) == pytest.approx(T_bo, rel=1e-12)
-    ds = ss.simulate(cfg)
-    v = 1 * RPM
-    moving = np.flatnonzero(ds.bit_speed.values > 0.5 * v)
-    assert moving.size, "the bit never moved"
-    i = moving[0]
-    assert float(ds.surface_torque[i]) == pytest.approx(T_bo, rel=0.01)
-    # the bit stays stuck (creeping within the regularisation band |ω| < ε) until the torque is near T_bo
-    low = ds.surface_torque.values[:i] < 0.98 * T_bo
-    eps = c.params.regularization_speed
-    assert low.sum() > 0.5 * i and np.abs(ds.bit_speed.values[:i][low]).max() < eps
-    # the string turns steadily afterwards, the surface holding the sliding torque
-    assert float(ds.surface_torque[-1]) == pytest.approx(T_bo, rel=0.02)
-
-
-def _cycle(ds):
-    """Period and peak bit speed of the steady cycle, from the sampled bit speed (the same for both)."""
-    from scipy.signal import find_peaks
-
-    t, w = ds.time.values, ds.bit_speed.values
-    tail = t > t[-1] / 2
-    pk, _ = find_peaks(w[tail], prominence=0.5 * np.ptp(w[tail]))
-    assert pk.size >= 3
-    return np.diff(t[tail][pk]).mean(), w[tail][pk].mean()
-
-
-def test_wall_contact_regularisation_error_against_the_exact_bit_events():
-    """The regularised wall contact on the bit node against the same Coulomb torque as the bit's exact
-    stick/slip law: the measured error of the regularisation (docs/multi_section.md), growing with ε."""
-    # the survey puts the whole contact on the bit node: vertical above mid-length, 90° below
-    survey = [["0 m", "0 deg"], ["1390 m", "0 deg"], ["1390.001 m", "90 deg"], ["2780 m", "90 deg"]]
-    errors = []
-    for eps in (0.02, 0.01):
-        reg = _lying(0.4, 0.25, survey, elements=1, length="2780 m", eps=eps, top_speed="60 rpm", duration="60 s")
-        reg["bit"]["inertia"] = 400.0
-        p = ss.load_config(reg).params
-        assert p.wall_static[0] == 0.0 and p.wall_static[1] > 0
-        exact = copy.deepcopy(reg)
-        del exact["contact"]
-        exact["friction"] = {"law": "coulomb", "static_torque": float(p.wall_static[1]),
-                             "dynamic_torque": float(p.wall_dynamic[1])}
-        b = ss.simulate(exact)
-        assert ss.metrics(b)["regime"] == "stick-slip"
-        (Ta, pa), (Tb, pb) = _cycle(ss.simulate(reg)), _cycle(b)
-        assert Tb == pytest.approx(ss.metrics(b)["period"], abs=2e-3)  # the sampled cycle is the exact one
-        errors.append((abs(Ta / Tb - 1), abs(pa / pb - 1)))
-    errors = np.array(errors)
-    assert np.all(errors[1] < 3e-3), errors  # the default ε = 0.01 rad/s: 0.16 % period, 0.18 % peak
-    assert np.all(errors[1] < errors[0]), errors  # and smaller with a smaller ε
 
 
 # ------------------------------------------------------------------ the shared top drive (issue 10)
