@@ -1,19 +1,29 @@
 """Benchmark of the multi-section model: the Aarsnes–Shor well (examples/aarsnes_shor_well_a.toml),
 60 s from rest in stick-slip, at 20, 100 and 500 elements, against scipy's BDF on the same model.
 
-* the engine: ms per run (warm numba cache, best of 3) and ns per state per step;
-* scipy ``solve_ivp`` BDF with the sparse Jacobian pattern and tanh-smoothed bit friction (the
-  wall contact is the same regularised law), on the same equations in numpy;
-* accuracy of both: the RMS error of the bit speed over the run against the engine at rtol 1e-10,
-  relative to the peak bit speed;
+* the engine: ms per run (warm numba cache, best of 3) and ns per state per step, at rtol 1e-6 and
+  tighter (1e-7, 1e-8, ...: ``--rtols``);
+* scipy ``solve_ivp`` BDF with the sparse Jacobian pattern (rtol 1e-6, atol 1e-8), on the same
+  equations in numpy, the bit node's exact friction smoothed at δ = 1e-3 rad/s: the bit law as
+  ``T_dyn(|ω|)·tanh(ω/δ)``, the bit node's wall contact by the regularised wall law with ε = δ; the
+  contact of the other nodes is the engine's regularised law (the config's ε);
+* accuracy of every run against the engine at rtol 1e-10, itself checked against rtol 1e-11 (its
+  horizon: how long the two agree, within 5 % of the peak bit speed): the RMS error of the bit speed
+  over the run relative to its peak (pointwise: once the stick-slip phase drifts it compares
+  phases), for how long the run follows the reference (within 5 % of its peak), and the errors of
+  the cycle metrics (benchmarks/cycle_metrics.py: first breakaway from rest, mean period, peak bit
+  speed and stick fraction of the cycles completed within the horizon);
 * a 20 × 20 RPM × WOB map of the 100-element well (both cores).
 
-``python benchmarks/multi_section.py [--quick]`` (``--quick``: 20 and 100 elements only).
+``python benchmarks/multi_section.py [--elements 20,100,500] [--rtols 1e-6,1e-7,1e-8] [--no-scipy]
+[--no-map] [--json FILE] [--save FILE.npz]``. The bit speed is sampled every 10 ms for every run.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
+import os
 import math
 import sys
 import time
@@ -23,14 +33,16 @@ import numpy as np
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT / "src"))
+sys.path.insert(0, str(ROOT / "benchmarks"))
 
 import stickslip as ss  # noqa: E402
+import cycle_metrics as cm  # noqa: E402
 from stickslip._kernel import layout as L  # noqa: E402
 from stickslip.models import multi_section as M  # noqa: E402
 from stickslip.system import pack, run_settings  # noqa: E402
 
 WELL = ROOT / "examples" / "aarsnes_shor_well_a.toml"
-OUT_DT = 0.05
+OUT_DT = 0.01
 DURATION = 60.0
 
 
@@ -67,7 +79,10 @@ def scipy_rhs(cfg, delta):
     n = p.elements
     oj, ok, oc, od, os_, odyn, _ = M.offsets(n)
     J, k, c, d = P[oj:oj + n + 1], P[ok:ok + n], P[oc:oc + n], P[od:od + n + 1]
-    ts, tdyn, eps = P[os_:os_ + n + 1], P[odyn:odyn + n + 1], P[M.EPS]
+    ts, tdyn = P[os_:os_ + n + 1].copy(), P[odyn:odyn + n + 1].copy()  # the bit node's: 0 (exact in the engine)
+    ts[-1], tdyn[-1] = P[M.WS_BIT], P[M.WD_BIT]  # smoothed here by the regularised law at ε = δ
+    eps = np.full(n + 1, P[M.EPS])
+    eps[-1] = delta
     fr = p.friction
     kp, ki, W, Ct = float(p.kp), float(p.ki), float(p.surface_speed), float(p.top_damping)
 
@@ -132,20 +147,71 @@ def rms(a, ref):
     return float(np.sqrt(np.nanmean((a - ref) ** 2)) / np.nanmax(np.abs(ref)))
 
 
-def table(counts, with_scipy=True):
-    print("| elements | states | engine ms/run | steps | ns/state/step | engine error | scipy BDF ms/run | scipy error | speed-up |")
-    print("|---:|---:|---:|---:|---:|---:|---:|---:|---:|")
-    for n in counts:
-        ref = engine_run(config(n, rtol=1e-10), repeats=1)[3]
-        dt, steps, ns, w = engine_run(config(n))
-        err = rms(w, ref)
-        row = f"| {n} | {ns} | {dt * 1e3:.1f} | {steps} | {dt / (steps * ns) * 1e9:.1f} | {err:.1e} |"
-        if with_scipy:
-            ds, ws, _ = scipy_run(config(n), rtol=1e-6)
-            row += f" {ds * 1e3:.0f} | {rms(ws, ref):.1e} | {ds / dt:.0f}× |"
-        else:
-            row += " — | — | — |"
-        print(row, flush=True)
+def accuracy(w, ref, t, horizon):
+    """The pointwise RMS error over the run, for how long the run follows the reference, and the
+    errors of the cycle metrics of the cycles completed within the reference's horizon."""
+    h = t <= horizon
+    return {"rms": rms(w, ref), "tracks_to": cm.tracking_time(t, w, ref),
+            **cm.errors(cm.cycles(t[h], w[h]), cm.cycles(t[h], ref[h]))}
+
+
+def measure(n, rtols, with_scipy=True, scipy_rtol=1e-6, speeds=None):
+    """Every run of one element count: the references (rtol 1e-10, and 1e-11 to check it: the
+    reference's horizon is how long the two agree), the engine at each rtol, scipy; each with its
+    cost and its accuracy against the rtol-1e-10 reference. ``speeds`` collects the bit speeds."""
+    t = np.arange(0.0, DURATION + 1e-9, OUT_DT)
+    speeds = {} if speeds is None else speeds
+    ref = engine_run(config(n, rtol=1e-10), repeats=1)
+    tight = engine_run(config(n, rtol=1e-11), repeats=1)
+    horizon = cm.tracking_time(t, tight[3], ref[3])
+    h = t <= horizon
+    rows = {"reference": {"rtol": 1e-10, "ms": ref[0] * 1e3, "steps": ref[1], "horizon": horizon,
+                          **cm.summary(cm.cycles(t[h], ref[3][h]))}}
+    rows["engine 1e-11"] = {"rtol": 1e-11, "ms": tight[0] * 1e3, "steps": tight[1], **accuracy(tight[3], ref[3], t, horizon)}
+    speeds.update(t=t, reference=ref[3], **{"engine 1e-11": tight[3]})
+    for rtol in rtols:
+        dt, steps, ns, w = engine_run(config(n, rtol=rtol))
+        rows[f"engine {rtol:.0e}"] = {"rtol": rtol, "ms": dt * 1e3, "steps": steps, "states": ns,
+                                      "ns_per_state_step": dt / (steps * ns) * 1e9, **accuracy(w, ref[3], t, horizon)}
+        speeds[f"engine {rtol:.0e}"] = w
+        print(f"  n={n} engine rtol {rtol:.0e}: {dt * 1e3:.1f} ms ({time.strftime('%H:%M:%S')}, load {_load()})", flush=True)
+    if with_scipy:
+        ds, ws, nfev = scipy_run(config(n), rtol=scipy_rtol)
+        rows[f"scipy {scipy_rtol:.0e}"] = {"rtol": scipy_rtol, "ms": ds * 1e3, "nfev": nfev,
+                                           **accuracy(ws, ref[3], t, horizon)}
+        speeds[f"scipy {scipy_rtol:.0e}"] = ws
+        print(f"  n={n} scipy: {ds:.1f} s ({time.strftime('%H:%M:%S')}, load {_load()})", flush=True)
+    return rows
+
+
+def _load():
+    return " ".join(f"{x:.2f}" for x in os.getloadavg())
+
+
+def _errs(r):
+    return (f"{r['rms']:.1e} | {r['tracks_to']:.1f} s | {r['first_breakaway']:.1e} | {r['period']:.1e} | {r['peak']:.1e} | "
+            f"{r['stick_fraction']:.1e} | {r['cycles'][0]}/{r['cycles'][1]}")
+
+
+def print_tables(results):
+    """The speed table (engine at rtol 1e-6 against scipy) and the accuracy table (every run)."""
+    print("| elements | states | engine ms/run | steps | ns/state/step | scipy BDF ms/run | engine is |")
+    print("|---:|---:|---:|---:|---:|---:|---:|")
+    for n, rows in results.items():
+        e = rows["engine 1e-06"]
+        sc = next((r for k, r in rows.items() if k.startswith("scipy")), None)
+        tail = f" {sc['ms']:.0f} | {sc['ms'] / e['ms']:.0f}× faster |" if sc else " — | — |"
+        print(f"| {n} | {e['states']} | {e['ms']:.1f} | {e['steps']} | {e['ns_per_state_step']:.1f} |" + tail)
+    print()
+    print("| elements | run | ms/run | RMS error | tracks to | first breakaway | period | peak | stick fraction (abs.) | cycles |")
+    print("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for n, rows in results.items():
+        r = rows["reference"]
+        print(f"| {n} | reference (engine 1e-10; horizon {r['horizon']:.1f} s) | {r['ms']:.0f} | — | — | {r['first_breakaway']:.3f} s | "
+              f"{r['period']:.4f} s | {r['peak']:.4f} rad/s | {r['stick_fraction']:.4f} | {r['cycles']} |")
+        for name, r in rows.items():
+            if name != "reference":
+                print(f"| {n} | {name} | {r['ms']:.1f} | " + _errs(r) + " |")
 
 
 def map_timing():
@@ -160,10 +226,23 @@ def map_timing():
 
 if __name__ == "__main__":
     ap = argparse.ArgumentParser()
-    ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--elements", default="20,100,500")
+    ap.add_argument("--rtols", default="1e-6,1e-7,1e-8")
     ap.add_argument("--no-scipy", action="store_true")
     ap.add_argument("--no-map", action="store_true")
+    ap.add_argument("--json", help="also write every figure to this JSON file")
+    ap.add_argument("--save", help="also write every run's bit speed to this .npz file (one per element count)")
     a = ap.parse_args()
-    table((20, 100) if a.quick else (20, 100, 500), with_scipy=not a.no_scipy)
+    rtols = [float(r) for r in a.rtols.split(",")]
+    results = {}
+    for n in (int(x) for x in a.elements.split(",") if x):
+        speeds = {}
+        results[n] = measure(n, rtols, with_scipy=not a.no_scipy, speeds=speeds)
+        if a.save:
+            np.savez(a.save.replace(".npz", f"_{n}.npz"), **speeds)
+    if results:
+        print_tables(results)
+    if a.json:
+        Path(a.json).write_text(json.dumps(results, indent=1, default=float))
     if not a.no_map:
         map_timing()
