@@ -418,5 +418,7 @@ def test_multi_section_drive_limited_below_the_bits_break_off_stays_stuck(mode):
     assert np.nanmax(np.abs(ds.surface_torque.values)) <= 0.4 * Ts * (1 + 1e-6)
     wall = float(np.sum(p.wall_static))  # the wall's break-off torque, node by node
     assert wall > Ts
-    free = ss.simulate(cfg.replace({"top_drive.max_torque": 1.5 * (Ts + wall), "simulation.duration": 300.0}))
+    # (Z-Torque winds the string up softly: at 10 rpm the bit first moves after 312 s, the stiff PI's
+    # after 34 s)
+    free = ss.simulate(cfg.replace({"top_drive.max_torque": 1.5 * (Ts + wall), "simulation.duration": 400.0}))
     assert np.any(free.bit_speed.values > 0.0)
