@@ -61,17 +61,22 @@ def nl_points(n):
     return [{"bit.wob": float(w), "top_drive.torque": float(t)} for w in wob for t in tq]
 
 
-def timed(fn, repeat=3):
+def timed(fn, repeat=3, times=None):
+    """Best wall time of ``repeat`` calls and the last result; every time appended to ``times``."""
     best, out = math.inf, None
     for _ in range(repeat):
         t0 = time.perf_counter()
         out = fn()
-        best = min(best, time.perf_counter() - t0)
+        dt = time.perf_counter() - t0
+        best = min(best, dt)
+        if times is not None:
+            times.append(dt)
     return best, out
 
 
-def split(cfg, pts, repeat=3):
-    """Wall time per point of preparation, kernel and summary (best of ``repeat``)."""
+def split(cfg, pts, repeat=3, totals=None):
+    """Wall time per point of preparation, kernel and summary (best of ``repeat``; every total per
+    point appended to ``totals``)."""
     eng = cfg.spec.engine_for(cfg.params)
     best = None
     for _ in range(repeat):
@@ -85,6 +90,8 @@ def split(cfg, pts, repeat=3):
         t3 = time.perf_counter()
         cur = np.array([t1 - t0, t2 - t1, t3 - t2]) / len(pts)
         best = cur if best is None or cur.sum() < best.sum() else best
+        if totals is not None:
+            totals.append(cur.sum())
     return best, out
 
 
@@ -220,19 +227,23 @@ def full_scale():
     grid = [{"top_drive.speed": r * math.pi / 30, "bit.wob": w * 1e3} for r in np.linspace(20, 200, 46)
             for w in np.linspace(40, 160, 31)]
     run_points(cfg, grid[:4])
-    cost, out = split(cfg, grid)
+    map_t, bif_t = [], []
+    cost, out = split(cfg, grid, repeat=7, totals=map_t)
     from stickslip.sweep.bifurcation import bifurcation
 
     bifurcation(cfg, "top_drive.speed", "20rpm:200rpm:19", initial="both", progress=False)
     t_both, bif = timed(lambda: bifurcation(cfg, "top_drive.speed", "20rpm:200rpm:181", initial="both",
-                                            progress=False))
+                                            progress=False), repeat=7, times=bif_t)
+    n_bif = bif.attrs["n_points"]
     stickslip.simulate(cfg)
     t_sim, ds = timed(lambda: stickslip.simulate(cfg), repeat=5)
     print("2. Shipped full-scale example (examples/full_scale.toml)")
     print(f"   RPM x WOB map 46 x 31 from rest: {cost.sum() * 1e6:.1f} us/point (prep {cost[0] * 1e6:.1f}, "
-          f"kernel {cost[1] * 1e6:.1f}, summary {cost[2] * 1e6:.1f}); converged {np.mean(out['status'] == 'converged'):.1%}")
-    print(f"   bifurcation 20-200 rpm x 181, up and down: {t_both / bif.attrs['n_points'] * 1e6:.1f} us/point "
-          "(whole call: blocks, continuation chains, dataset)")
+          f"kernel {cost[1] * 1e6:.1f}, summary {cost[2] * 1e6:.1f}); converged {np.mean(out['status'] == 'converged'):.1%}"
+          f"; best of 7, median {np.median(map_t) * 1e6:.1f}, worst {max(map_t) * 1e6:.1f}")
+    print(f"   bifurcation 20-200 rpm x 181, up and down: {t_both / n_bif * 1e6:.1f} us/point "
+          f"(whole call: blocks, continuation chains, dataset); best of 7, median {np.median(bif_t) / n_bif * 1e6:.1f}, "
+          f"worst {max(bif_t) / n_bif * 1e6:.1f}")
     print(f"   simulate, 300 s, {ds.time.size} samples: {t_sim * 1e3:.1f} ms ({ds.attrs['steady_regime']}, "
           f"period {ds.attrs['steady_period']:.4f} s)\n")
 
