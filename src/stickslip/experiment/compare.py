@@ -322,14 +322,7 @@ def numerical_bifurcation(config, key, values, *, stick_tolerance="4 rpm", settl
             out[k][j] = m[k]
         regime[j] = m["regime"]
         status[j] = _settled(sim, settle, span, m, stick_tolerance, cutoff, min_stick, min_slip)
-    data = {}
-    for k, (units, long_name) in VARIABLES.items():
-        arr = (regime.astype(str) if k == "regime" else status.astype(str) if k == "status"
-               else np.full(n, np.nan) if k == "time_to_steady" else out[k])
-        attrs = {"long_name": long_name}
-        if units:
-            attrs["units"] = units
-        data[k] = (key, arr, attrs)
+    data = _point_variables(key, out, regime, status)
     coords = {key: (key, vals, {"units": key_units(dim), "long_name": KEY_NAMES.get(key, key), "dimension": dim})}
     ds = xr.Dataset(data, coords=coords)
     ds.attrs.update({
@@ -347,6 +340,18 @@ def numerical_bifurcation(config, key, values, *, stick_tolerance="4 rpm", settl
     from ..io import tag
 
     return tag(ds, "numerical bifurcation")
+
+
+def _point_variables(key, out, regime, status) -> dict:
+    """The per-point dataset variables (:data:`VARIABLES`) over dimension ``key``: the metrics
+    ``out``, the regimes and statuses; ``time_to_steady`` NaN (no engine summary behind them)."""
+    n = regime.shape[0]
+    data = {}
+    for k, (units, long_name) in _variables()[0].items():
+        arr = (regime.astype(str) if k == "regime" else status.astype(str) if k == "status"
+               else np.full(n, np.nan) if k == "time_to_steady" else out[k])
+        data[k] = (key, arr, {"long_name": long_name, **({"units": units} if units else {})})
+    return data
 
 
 def _settled(sim, settle, span, m, tol, cutoff, min_stick, min_slip):

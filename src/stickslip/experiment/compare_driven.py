@@ -32,7 +32,7 @@ def driven_bifurcation(config, exp, runs, *, stick_tolerance="4 rpm", settle=5.0
     import xarray as xr
 
     from ..simulate import simulate
-    from .compare import _METRIC_VARS, _point_changes, _settled, _variables
+    from .compare import _METRIC_VARS, _point_changes, _point_variables, _settled
     from .drive import window_drive
 
     key = "bit.wob"
@@ -41,7 +41,6 @@ def driven_bifurcation(config, exp, runs, *, stick_tolerance="4 rpm", settle=5.0
     runs = list(runs) if isinstance(runs, (list, tuple)) else [runs]
     cfg = load_config(config)
     dt = 1.0 / float(sample_rate)
-    VARIABLES, _names = _variables()
     n = exp.sizes[key]
     out = {k: np.full(n, np.nan) for k in _METRIC_VARS}
     regime, status = np.full(n, "unknown", dtype=object), np.empty(n, dtype=object)
@@ -62,12 +61,7 @@ def driven_bifurcation(config, exp, runs, *, stick_tolerance="4 rpm", settle=5.0
             out[k][j] = m[k]
         regime[j] = m["regime"]
         status[j] = _settled(sim, settle, span, m, stick_tolerance, cutoff, min_stick, min_slip)
-    data = {}
-    for k, (units, long_name) in VARIABLES.items():
-        arr = (regime.astype(str) if k == "regime" else status.astype(str) if k == "status"
-               else np.full(n, np.nan) if k == "time_to_steady" else out[k])
-        data[k] = (key, arr, {"long_name": long_name, **({"units": units} if units else {})})
-    ds_out = xr.Dataset(data, coords={key: exp[key]})
+    ds_out = xr.Dataset(_point_variables(key, out, regime, status), coords={key: exp[key]})
     ds_out.attrs.update({
         "title": "stickslip model per measured window, driven by its measured normal force",
         "kind": "numerical bifurcation", "model": cfg.model, "config": cfg.to_toml(), "swept_keys": key,
