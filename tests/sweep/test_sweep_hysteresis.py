@@ -1,9 +1,13 @@
 """Coexisting states: up and down continuation sweeps differ in a bistable range, agree outside it.
 
-Full-scale example (Pavone law, WOB 100 kN, imposed surface speed). Sweeping up from stick-slip,
-the stick-slip cycle persists to about 110-130 rpm; sweeping down from steady rotation, the steady
-state persists down to about 50 rpm (where it loses stability); from rest the bit stick-slips up
-to about 145 rpm.
+Full-scale example (Pavone law, WOB 100 kN, imposed surface speed). Both states are stable between
+the subcritical Hopf point of steady rotation, 44.847 rpm, and the grazing that ends the stick-slip
+branch, 149.977 rpm (located by continuation: tests/orbits). Sweeping up from stick-slip, the cycle
+persists to the end of its branch; sweeping down from steady rotation, the steady state persists
+down to the Hopf point; from rest the bit stick-slips up to about 145 rpm. (Before the sweeps
+recognised stick-slip at the breakaway and went on from there, an up sweep went on from the
+cycle's speed maximum and fell off the branch in its narrowing basin, at 110–146 rpm depending on
+the grid.)
 """
 
 from __future__ import annotations
@@ -47,8 +51,8 @@ def test_bistable_range(both):
         assert float(up.bit_speed_max) > 2.0 * rpm * RPM  # the violent cycle
         assert float(dn.bit_speed_max) == pytest.approx(rpm * RPM, rel=1e-3)
         assert bool(both.bistable.sel({"top_drive.speed": rpm * RPM}, method="nearest"))
-    (lo, hi), = bistable_ranges(both)  # one contiguous range
-    assert 40 * RPM < lo <= 60 * RPM and 100 * RPM <= hi < 140 * RPM
+    (lo, hi), = bistable_ranges(both)  # one contiguous range: the grid's points inside the window
+    assert (lo, hi) == pytest.approx((50 * RPM, 140 * RPM), rel=1e-12)
 
 
 def test_branches_agree_outside(both):
@@ -57,13 +61,15 @@ def test_branches_agree_outside(both):
         assert str(up.regime.values) == str(dn.regime.values) == "stick-slip"
         for v in ("bit_speed_max", "period", "bit_speed_mean", "stick_fraction"):
             assert float(up[v]) == pytest.approx(float(dn[v]), rel=1e-5), (rpm, v)
-    for rpm in (140, 160, 180, 200):  # steady on both
+    up = _at(both, "up", 140)  # inside the window, below the branch's end: the cycle holds
+    assert str(up.regime.values) == "stick-slip" and float(up.bit_speed_max) > 2.0 * 140 * RPM
+    for rpm in (150, 160, 180, 200):  # steady on both
         up, dn = _at(both, "up", rpm), _at(both, "down", rpm)
         assert str(up.regime.values) == str(dn.regime.values) == "steady"
         assert float(up.bit_speed_mean) == pytest.approx(float(dn.bit_speed_mean), rel=1e-3)
     m = both.bistable.values
     x = both["top_drive.speed"].values / RPM
-    assert not m[(x <= 40) | (x >= 140)].any()
+    assert not m[(x <= 40) | (x >= 150)].any()
 
 
 def test_rest_matches_the_paper(both):

@@ -28,10 +28,13 @@ from stickslip.sweep.bifurcation import bifurcation
 from stickslip.sweep.maps import stick_slip_map
 
 FULL = str(Path(__file__).resolve().parents[2] / "examples" / "full_scale.toml")
-# slow points on purpose (no steady-state detection, long max time), so the kills land mid-sweep:
+# slow points on purpose, so the kills land mid-sweep: no cycle recognised (a tolerance below
+# rounding; the PI drive, whose state converges geometrically, so that no breakaway repeats the one
+# before it to the last bit, as under imposed speed), long max time;
 # 2 x 200 points in 20 blocks of 2 chains (up, down) x 10 steps
 SWEEP = ["bifurcation", FULL, "--vary", "top_drive.speed", "--values", "20rpm:200rpm:200", "--initial", "both",
-         "--block-size", "20", "--max-time", "6000 s", "--set", "simulation.steady_tolerance=1e-15", "--no-progress"]
+         "--block-size", "20", "--max-time", "6000 s", "--set", "simulation.steady_tolerance=1e-300",
+         "--set", "top_drive.mode=pi", "--no-progress"]
 N_BLOCKS = 20
 
 
@@ -59,7 +62,7 @@ def _wait_for_blocks(proc, ck, n, timeout=60.0):
 
 def test_kill_and_resume_equals_uninterrupted(tmp_path):
     ref_out = tmp_path / "ref.nc"
-    # the points are slow on purpose (steady_tolerance 1e-15): many do not converge, so exit status 3
+    # the points are slow on purpose (see SWEEP): many do not converge, so exit status 3
     assert main(SWEEP + ["-o", str(ref_out)]) == 3
     ref = load_dataset(ref_out)
     assert ref.attrs["n_points"] == 400 and ref.attrs["block_size"] == 20

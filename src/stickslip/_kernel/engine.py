@@ -782,6 +782,31 @@ def _stick_cycles(ba, nbreak, t, res):
 
 
 @njit(cache=True, error_model="numpy")
+def _breakaway_repeats(ba, ba_y, nbreak, sc, sstol, res):
+    """True (and the cycle's metrics in ``res``) if the last breakaway repeats the one before it
+    within ``sstol`` of the scales (bit angle excluded): a stick-slip cycle of one breakaway per
+    period, recognised at its breakaway — the second section, a quarter of a cycle or more before
+    the next maximum of the bit speed. A stick erases most of the state (the bit speed is 0, the
+    twist at the static limit), so the first breakaway after any stick often lies on the cycle."""
+    cur = (nbreak - 1) % NB
+    old = (nbreak - 2) % NB
+    span = ba[cur, 0] - ba[old, 0]
+    if not (span > 0.0 and ba[cur, 3] > 0.0):
+        return False
+    for i in range(NS):
+        if i != BIT_ANGLE and abs(ba_y[cur, i] - ba_y[old, i]) > sstol * sc[i]:
+            return False
+    res[R_REGIME] = RG_STICK_SLIP
+    res[R_PERIOD] = span
+    res[R_MAX] = ba[cur, 3]
+    res[R_MIN] = ba[cur, 4]
+    res[R_MEAN] = (ba[cur, 1] - ba[old, 1]) / span
+    res[R_STICK] = (ba[cur, 2] - ba[old, 2]) / span
+    res[R_TSTEADY] = ba[old, 0]
+    return True
+
+
+@njit(cache=True, error_model="numpy")
 def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, ba, nbreak, mode, y, dy, t, res):
     """Best estimate when no steady state was recognised: over the last whole stick-slip cycles
     while the bit still sticks (:func:`_stick_cycles`), else over the last returns to the section.
@@ -888,8 +913,11 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
     sec_y = np.zeros((NB, NS))
     sec_aux = np.zeros((NB, 3))
     # breakaways: time, bit angle, cumulative stuck time, peak Ω1 of the slip phase before it
-    ba = np.zeros((NB, 4))
+    ba = np.zeros((NB, 5))  # (and the least Ω1 of that cycle)
+    ba_y = np.zeros((NB, NS))  # the state at each breakaway
+    ba_base = 0  # first breakaway a repeat may be compared with (the last restart's)
     slip_max = -np.inf
+    slip_min = np.inf
     nbreak = 0
     nsec = 0
     stuck_cum = 0.0
@@ -963,6 +991,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 if a0 < 0.0:  # minimum (a value within rounding of zero is the zero it touches)
                     wmin = ytmp[BIT_SPEED] if abs(ytmp[BIT_SPEED]) > 1e-12 * sc[BIT_SPEED] else 0.0
                     run_min = min(run_min, wmin)
+                    slip_min = min(slip_min, wmin)
                 elif run_min < np.inf:  # maximum: a return to the Poincaré section
                     # (a maximum with no minimum or stop since the last is the same hump, e.g. just
                     # after a restart at an extrapolated section point: not a return)
@@ -1029,6 +1058,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                             y[:] = ystar
                             sec_y[(nsec - 1) % NB, :] = ystar
                             sec_base = nsec - 1
+                            ba_base = nbreak
                             njump += 1
                             _rhs(P, tw, tT, mode, y, K, ROW0)
                             stat_since = -1.0
@@ -1052,6 +1082,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 stuck_cum += hev
             else:
                 run_min = min(run_min, 0.0)
+                slip_min = min(slip_min, 0.0)
             t += hev
             y[:] = ynew
             new = _new_mode(P, tw, tT, mode, y, Ts, dtmp)
@@ -1060,14 +1091,22 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):
                 ba[nbreak % NB, 1] = y[BIT_ANGLE]
                 ba[nbreak % NB, 2] = stuck_cum
                 ba[nbreak % NB, 3] = slip_max
+                ba[nbreak % NB, 4] = slip_min
+                ba_y[nbreak % NB, :] = y
                 slip_max = -np.inf
+                slip_min = np.inf
                 nbreak += 1
                 stick_max = max(stick_max, t - stick_t0)
+                if stop and not converged and nbreak - ba_base >= 2 and _breakaway_repeats(ba, ba_y, nbreak, sc, sstol, res):
+                    converged = True
+                    status = ST_CONVERGED
             elif mode != STUCK and new == STUCK:
                 stick_t0 = t
                 phase_tried = False
             mode = new
             _rhs(P, tw, tT, mode, y, K, ROW0)
+            if converged and stop:
+                break
             stat_since = -1.0
             stat_checked = False
             h = hh
