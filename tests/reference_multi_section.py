@@ -72,39 +72,12 @@ def reference_run(config, t_eval, *, rtol=1e-12):
     cfg = stickslip.load_config(config)
     Ts, _ = _friction(cfg.params.friction)
     rhs_for, hold, n = make_rhs(cfg)
-    t_eval = np.asarray(t_eval, float)
-    y, t, t_end = np.zeros(2 * n + 4), 0.0, float(t_eval[-1])
+    y = np.zeros(2 * n + 4)
     s = 0 if abs(hold(y)) <= Ts else int(np.sign(hold(y)))
     scale = max(abs(cfg.params.surface_speed), 1.0)
     atol = rtol * np.concatenate([[1.0], np.full(n, Ts / float(cfg.params.series_stiffness)),
                                   np.full(n + 1, scale), [1.0, Ts]])
-    out, modes = [], []
-    while t < t_end:
-        if s == 0:
-            def switch(t, y):
-                return abs(hold(y)) - Ts
-            switch.direction = 1
-        else:
-            def switch(t, y, s=s):
-                return s * y[2 * n + 1]
-            switch.direction = -1
-        switch.terminal = True
-        sol = solve_ivp(rhs_for(s), (t, t_end), y, method="DOP853", rtol=rtol, atol=atol, events=[switch],
-                        dense_output=True)
-        assert sol.status >= 0, sol.message
-        stopped = sol.status == 1
-        t_stop = sol.t_events[0][0] if stopped else sol.t[-1]
-        take = t_eval[(t_eval >= t) & (t_eval <= t_stop)] if not out else t_eval[(t_eval > t) & (t_eval <= t_stop)]
-        out.append(sol.sol(take).T)
-        modes.append(np.full(take.size, s))
-        y = sol.y_events[0][0].copy() if stopped else sol.y[:, -1]
-        if stopped and s == 0:
-            s = int(np.sign(hold(y)))
-        elif stopped:
-            y[2 * n + 1] = 0.0
-            s = 0 if abs(hold(y)) <= Ts else int(np.sign(hold(y)))
-        t = t_stop
-    return np.concatenate(out), np.concatenate(modes)
+    return _event_driven(rhs_for, lambda s: hold, Ts, 2 * n + 1, y, s, t_eval, rtol, atol)
 
 
 # ------------------------------------------------------------------ exact wall contact on one node
@@ -145,23 +118,31 @@ def wall_node_run(config, j, t_eval, *, rtol=1e-11):
     ws = float(np.ravel(p.wall_static)[j])
     assert np.sum(p.wall_static) == ws, "the wall contact must sit on node j alone"
     n = int(p.elements)
-    t_eval = np.asarray(t_eval, float)
-    y, t, s = np.zeros(2 * n), 0.0, 0
     scale = max(abs(float(p.surface_speed)), 1e-3)
     atol = rtol * np.concatenate([np.full(n, ws / float(p.series_stiffness)), np.full(n, scale)])
-    out, modes = [], []
+    Y, modes = _event_driven(lambda s: _wall_node_rhs(p, j, s)[0], lambda s: _wall_node_rhs(p, j, s)[1], ws,
+                             n + j - 1, np.zeros(2 * n), 0, t_eval, rtol, atol)
+    return np.concatenate([np.full((Y.shape[0], 1), float(p.surface_speed)), Y[:, n:]], axis=1), modes
+
+
+def _event_driven(rhs_for, hold_for, limit, iw, y, s, t_eval, rtol, atol):
+    """The exact stick/slip loop of both references: DOP853 in mode s (0 stuck, ±1 slipping) of the
+    one node whose speed is ``y[iw]``, to the next switch (stuck: |torque held| reaches ``limit``;
+    slipping: the speed reaches 0), then the new mode. ``(states at t_eval (m, len(y)), modes (m,))``."""
+    t_eval = np.asarray(t_eval, float)
+    t, out, modes = 0.0, [], []
     while t < t_eval[-1]:
-        rhs, hold, _ = _wall_node_rhs(p, j, s)
+        hold = hold_for(s)
         if s == 0:
             def switch(t, y):
-                return abs(hold(y)) - ws
+                return abs(hold(y)) - limit
             switch.direction = 1
         else:
             def switch(t, y, s=s):
-                return s * y[n + j - 1]
+                return s * y[iw]
             switch.direction = -1
         switch.terminal = True
-        sol = solve_ivp(rhs, (t, t_eval[-1]), y, method="DOP853", rtol=rtol, atol=atol, events=[switch],
+        sol = solve_ivp(rhs_for(s), (t, t_eval[-1]), y, method="DOP853", rtol=rtol, atol=atol, events=[switch],
                         dense_output=True)
         assert sol.status >= 0, sol.message
         stopped = sol.status == 1
@@ -173,8 +154,7 @@ def wall_node_run(config, j, t_eval, *, rtol=1e-11):
         if stopped and s == 0:
             s = int(np.sign(hold(y)))
         elif stopped:
-            y[n + j - 1] = 0.0
-            s = 0 if abs(hold(y)) <= ws else int(np.sign(hold(y)))
+            y[iw] = 0.0
+            s = 0 if abs(hold(y)) <= limit else int(np.sign(hold(y)))
         t = t_stop
-    Y = np.concatenate(out)
-    return np.concatenate([np.full((Y.shape[0], 1), float(p.surface_speed)), Y[:, n:]], axis=1), np.concatenate(modes)
+    return np.concatenate(out), np.concatenate(modes)
