@@ -768,17 +768,29 @@ def _stick_cycles(ba, nbreak, t, res):
     span = ba[cur, 0] - ba[old, 0]
     if not (span > 0.0 and t - ba[cur, 0] <= 2.0 * span / m):
         return False
+    _breakaway_cycles(ba, nbreak, m, res)
+    return True
+
+
+@njit(cache=True, error_model="numpy")
+def _breakaway_cycles(ba, nbreak, m, res):
+    """The metrics of the last ``m`` cycles, breakaway to breakaway, into ``res``: extremes of their
+    slip phases (located), period, mean speed and stick fraction from the event data."""
+    cur = (nbreak - 1) % NB
+    old = (nbreak - 1 - m) % NB
+    span = ba[cur, 0] - ba[old, 0]
     mx = -np.inf
+    mn = np.inf
     for q in range(m):
         mx = max(mx, ba[(nbreak - 1 - q) % NB, 3])
+        mn = min(mn, ba[(nbreak - 1 - q) % NB, 4])
     res[R_REGIME] = RG_STICK_SLIP
     res[R_PERIOD] = span / m
     res[R_MAX] = mx
-    res[R_MIN] = 0.0
+    res[R_MIN] = mn
     res[R_MEAN] = (ba[cur, 1] - ba[old, 1]) / span
     res[R_STICK] = (ba[cur, 2] - ba[old, 2]) / span
     res[R_TSTEADY] = ba[old, 0]
-    return True
 
 
 @njit(cache=True, error_model="numpy")
@@ -796,13 +808,7 @@ def _breakaway_repeats(ba, ba_y, nbreak, sc, sstol, res):
     for i in range(NS):
         if i != BIT_ANGLE and abs(ba_y[cur, i] - ba_y[old, i]) > sstol * sc[i]:
             return False
-    res[R_REGIME] = RG_STICK_SLIP
-    res[R_PERIOD] = span
-    res[R_MAX] = ba[cur, 3]
-    res[R_MIN] = ba[cur, 4]
-    res[R_MEAN] = (ba[cur, 1] - ba[old, 1]) / span
-    res[R_STICK] = (ba[cur, 2] - ba[old, 2]) / span
-    res[R_TSTEADY] = ba[old, 0]
+    _breakaway_cycles(ba, nbreak, ONE, res)
     return True
 
 
