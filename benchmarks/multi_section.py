@@ -38,6 +38,7 @@ sys.path.insert(0, str(ROOT / "benchmarks"))
 import stickslip as ss  # noqa: E402
 import cycle_metrics as cm  # noqa: E402
 from stickslip._kernel import layout as L  # noqa: E402
+from stickslip._kernel.codes import AUTO  # noqa: E402
 from stickslip.models import multi_section as M  # noqa: E402
 from stickslip.system import pack, run_settings  # noqa: E402
 
@@ -46,18 +47,27 @@ OUT_DT = 0.01
 DURATION = 60.0
 
 
-def config(n, rtol=1e-6):
+def config(n, rtol=1e-6, no_drop=False):
+    """The shipped well at n elements; ``no_drop``: its wall contact without the static-to-dynamic
+    drop (the static coefficient set to the dynamic one), the well-conditioned variant."""
     d = ss.load_config(WELL).to_dict()
     d["discretization"] = {"elements": n}
     d["simulation"].update(duration=DURATION, rtol=rtol)
+    if no_drop:
+        d["contact"]["static_friction_coefficient"] = d["contact"]["dynamic_friction_coefficient"]
     return ss.load_config(d)
 
 
-def engine_run(cfg, repeats=3):
+def engine_run(cfg, repeats=3, top_speed=0.0):
+    """(best time s, steps, states, bit speed every OUT_DT) of one run from rest; ``top_speed``
+    (rad/s): the top node starts at that speed instead (a perturbation of the start from rest)."""
     p = cfg.params
     eng = cfg.spec.engine_for(p)
     _, G = run_settings(cfg, stop=False)
     G[L.G_TEND] = DURATION
+    G[L.G_INIT] = L.INIT_GIVEN
+    y0 = np.zeros(eng.NS)
+    y0[p.elements + 1] = top_speed
     t = np.arange(0.0, DURATION + 1e-9, OUT_DT)
     P, tw, tT = pack(p)
     best = np.inf
@@ -67,7 +77,7 @@ def engine_run(cfg, repeats=3):
         md = np.full(t.size, np.nan)
         res = np.empty(eng.NR)
         t0 = time.perf_counter()
-        eng.integrate(P, tw, tT, np.zeros(eng.NS), 0, G, t, Y, O, md, res)
+        eng.integrate(P, tw, tT, y0.copy(), AUTO, G, t, Y, O, md, res)
         best = min(best, time.perf_counter() - t0)
     return best, int(res[L.R_NSTEPS]), eng.NS, Y[:, 2 * p.elements + 1]
 
@@ -155,32 +165,51 @@ def accuracy(w, ref, t, horizon):
             **cm.errors(cm.cycles(t[h], w[h]), cm.cycles(t[h], ref[h]))}
 
 
-def measure(n, rtols, with_scipy=True, scipy_rtol=1e-6, speeds=None):
+def spread(n, ref, t, horizon, members, no_drop=False, speeds=None):
+    """The problem's own uncertainty: ``members`` runs of the reference (rtol 1e-10) whose top node
+    starts at k nrad/s (k = 1 … members) instead of at rest, each compared with the reference like
+    every run; the row holds, per measure, the largest of their errors (a run's error below it is
+    below what the start from rest determines)."""
+    rows = []
+    for k in range(1, members + 1):
+        w = engine_run(config(n, rtol=1e-10, no_drop=no_drop), repeats=1, top_speed=k * 1e-9)[3]
+        rows.append(accuracy(w, ref, t, horizon))
+        if speeds is not None:
+            speeds[f"perturbed {k}"] = w
+        print(f"  n={n} perturbed reference {k}: follows to {rows[-1]['tracks_to']:.1f} s", flush=True)
+    out = {key: max(r[key] for r in rows) for key in ("rms", "first_breakaway", "period", "peak", "stick_fraction")}
+    return {**out, "tracks_to": min(r["tracks_to"] for r in rows), "cycles": rows[0]["cycles"], "ms": np.nan}
+
+
+def measure(n, rtols, with_scipy=True, scipy_rtols=(1e-6,), speeds=None, members=0, no_drop=False):
     """Every run of one element count: the references (rtol 1e-10, and 1e-11 to check it: the
     reference's horizon is how long the two agree), the engine at each rtol, scipy; each with its
-    cost and its accuracy against the rtol-1e-10 reference. ``speeds`` collects the bit speeds."""
+    cost and its accuracy against the rtol-1e-10 reference; with ``members`` > 0 the spread of
+    perturbed references (:func:`spread`). ``speeds`` collects the bit speeds."""
     t = np.arange(0.0, DURATION + 1e-9, OUT_DT)
     speeds = {} if speeds is None else speeds
-    ref = engine_run(config(n, rtol=1e-10), repeats=1)
-    tight = engine_run(config(n, rtol=1e-11), repeats=1)
+    ref = engine_run(config(n, rtol=1e-10, no_drop=no_drop), repeats=1)
+    tight = engine_run(config(n, rtol=1e-11, no_drop=no_drop), repeats=1)
     horizon = cm.tracking_time(t, tight[3], ref[3])
     h = t <= horizon
     rows = {"reference": {"rtol": 1e-10, "ms": ref[0] * 1e3, "steps": ref[1], "horizon": horizon,
                           **cm.summary(cm.cycles(t[h], ref[3][h]))}}
     rows["engine 1e-11"] = {"rtol": 1e-11, "ms": tight[0] * 1e3, "steps": tight[1], **accuracy(tight[3], ref[3], t, horizon)}
     speeds.update(t=t, reference=ref[3], **{"engine 1e-11": tight[3]})
+    if members:
+        rows[f"perturbed reference (max of {members})"] = spread(n, ref[3], t, horizon, members, no_drop, speeds)
     for rtol in rtols:
-        dt, steps, ns, w = engine_run(config(n, rtol=rtol))
+        dt, steps, ns, w = engine_run(config(n, rtol=rtol, no_drop=no_drop))
         rows[f"engine {rtol:.0e}"] = {"rtol": rtol, "ms": dt * 1e3, "steps": steps, "states": ns,
                                       "ns_per_state_step": dt / (steps * ns) * 1e9, **accuracy(w, ref[3], t, horizon)}
         speeds[f"engine {rtol:.0e}"] = w
         print(f"  n={n} engine rtol {rtol:.0e}: {dt * 1e3:.1f} ms ({time.strftime('%H:%M:%S')}, load {_load()})", flush=True)
-    if with_scipy:
-        ds, ws, nfev = scipy_run(config(n), rtol=scipy_rtol)
+    for scipy_rtol in scipy_rtols if with_scipy else ():
+        ds, ws, nfev = scipy_run(config(n, no_drop=no_drop), rtol=scipy_rtol)
         rows[f"scipy {scipy_rtol:.0e}"] = {"rtol": scipy_rtol, "ms": ds * 1e3, "nfev": nfev,
                                            **accuracy(ws, ref[3], t, horizon)}
         speeds[f"scipy {scipy_rtol:.0e}"] = ws
-        print(f"  n={n} scipy: {ds:.1f} s ({time.strftime('%H:%M:%S')}, load {_load()})", flush=True)
+        print(f"  n={n} scipy rtol {scipy_rtol:.0e}: {ds:.1f} s ({time.strftime('%H:%M:%S')}, load {_load()})", flush=True)
     return rows
 
 
@@ -198,7 +227,7 @@ def print_tables(results):
     print("| elements | states | engine ms/run | steps | ns/state/step | scipy BDF ms/run | engine is |")
     print("|---:|---:|---:|---:|---:|---:|---:|")
     for n, rows in results.items():
-        e = rows["engine 1e-06"]
+        e = rows.get("engine 1e-06") or next(r for k, r in rows.items() if k.startswith("engine") and "states" in r)
         sc = next((r for k, r in rows.items() if k.startswith("scipy")), None)
         tail = f" {sc['ms']:.0f} | {sc['ms'] / e['ms']:.0f}× faster |" if sc else " — | — |"
         print(f"| {n} | {e['states']} | {e['ms']:.1f} | {e['steps']} | {e['ns_per_state_step']:.1f} |" + tail)
@@ -211,7 +240,8 @@ def print_tables(results):
               f"{r['period']:.4f} s | {r['peak']:.4f} rad/s | {r['stick_fraction']:.4f} | {r['cycles']} |")
         for name, r in rows.items():
             if name != "reference":
-                print(f"| {n} | {name} | {r['ms']:.1f} | " + _errs(r) + " |")
+                ms = "—" if math.isnan(r["ms"]) else f"{r['ms']:.1f}"
+                print(f"| {n} | {name} | {ms} | " + _errs(r) + " |")
 
 
 def map_timing():
@@ -229,7 +259,12 @@ if __name__ == "__main__":
     ap.add_argument("--elements", default="20,100,500")
     ap.add_argument("--rtols", default="1e-6,1e-7,1e-8")
     ap.add_argument("--no-scipy", action="store_true")
+    ap.add_argument("--scipy-rtols", default="1e-6", help="scipy's rtols (atol = rtol/100), e.g. 1e-6,1e-7,1e-8")
     ap.add_argument("--no-map", action="store_true")
+    ap.add_argument("--spread", type=int, default=0, metavar="K",
+                    help="also run K perturbed references (top node started at 1…K nrad/s): the problem's own uncertainty")
+    ap.add_argument("--no-drop", action="store_true",
+                    help="the well's wall contact without its static-to-dynamic drop (static coefficient = dynamic)")
     ap.add_argument("--json", help="also write every figure to this JSON file")
     ap.add_argument("--save", help="also write every run's bit speed to this .npz file (one per element count)")
     a = ap.parse_args()
@@ -237,7 +272,8 @@ if __name__ == "__main__":
     results = {}
     for n in (int(x) for x in a.elements.split(",") if x):
         speeds = {}
-        results[n] = measure(n, rtols, with_scipy=not a.no_scipy, speeds=speeds)
+        results[n] = measure(n, rtols, with_scipy=not a.no_scipy, speeds=speeds,
+                             scipy_rtols=[float(r) for r in a.scipy_rtols.split(",")], members=a.spread, no_drop=a.no_drop)
         if a.save:
             np.savez(a.save.replace(".npz", f"_{n}.npz"), **speeds)
     if results:
