@@ -244,6 +244,34 @@ def print_tables(results):
                 print(f"| {n} | {name} | {ms} | " + _errs(r) + " |")
 
 
+def plot_speeds(speeds, n, path, runs=("engine 1e-07", "scipy 1e-06")):
+    """The bit speed of the reference, of the perturbed references (grey) and of ``runs``, over the
+    whole run and over the third and fourth cycles (where the perturbed references part too)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    t = speeds["t"]
+    fig, axes = plt.subplots(2, 1, figsize=(10, 6.5))
+    for ax, (lo, hi) in zip(axes, [(0.0, DURATION), (16.0, 27.0)]):
+        m = (t >= lo) & (t <= hi)
+        for k in [k for k in speeds if k.startswith("perturbed")]:
+            ax.plot(t[m], speeds[k][m], color="0.6", lw=1.0, label="perturbed references" if k.endswith(" 1") else None)
+        ax.plot(t[m], speeds["reference"][m], "k", lw=1.2, label="reference (engine rtol 1e-10)")
+        for name, style in zip(runs, ("C0--", "C3:")):
+            if name in speeds:
+                ax.plot(t[m], speeds[name][m], style, lw=1.2, label=name)
+        ax.set_xlim(lo, hi)
+        ax.set_xlabel("time (s)")
+        ax.set_ylabel("bit speed (rad/s)")
+        ax.grid(alpha=0.3)
+    axes[0].legend(fontsize=8, loc="upper right")
+    axes[0].set_title(f"Aarsnes–Shor well, {n} elements, from rest: runs against the problem's own spread")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 def map_timing():
     cfg = config(100).replace({"simulation.duration": 120.0})
     t0 = time.perf_counter()
@@ -266,6 +294,7 @@ if __name__ == "__main__":
     ap.add_argument("--no-drop", action="store_true",
                     help="the well's wall contact without its static-to-dynamic drop (static coefficient = dynamic)")
     ap.add_argument("--json", help="also write every figure to this JSON file")
+    ap.add_argument("--plot", help="draw the first element count's bit speeds to this PNG (with --spread: the spread too)")
     ap.add_argument("--save", help="also write every run's bit speed to this .npz file (one per element count)")
     a = ap.parse_args()
     rtols = [float(r) for r in a.rtols.split(",")]
@@ -276,6 +305,8 @@ if __name__ == "__main__":
                              scipy_rtols=[float(r) for r in a.scipy_rtols.split(",")], members=a.spread, no_drop=a.no_drop)
         if a.save:
             np.savez(a.save.replace(".npz", f"_{n}.npz"), **speeds)
+        if a.plot and len(results) == 1:
+            plot_speeds(speeds, n, a.plot)
     if results:
         print_tables(results)
     if a.json:

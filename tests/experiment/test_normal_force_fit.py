@@ -66,12 +66,20 @@ def test_the_measured_force_as_drive_recovers_the_truth(fits):
     assert fits["series"].normal_force == "series" and "driving the model" in fits["series"].summary()
 
 
+#: the 1 % keys the series fit pins down to its σ: its friction.decay lies anywhere in a flat, rough
+#: valley from −0.34 % to −0.97 % of the truth at the same misfit (the driven run's clock is
+#: re-aligned on the breakaways, a piecewise step in the residual), depending on the start and on
+#: the host's rounding (−0.34 % when docs/experiments.md was written, −0.84 % on an AVX2 host)
+RESOLVED_1PCT = tuple(k for k in WITHIN_1PCT if k != "friction.decay")
+
+
 def test_the_mean_force_is_measurably_worse_on_a_varying_force(fits):
     s, m = _errors(fits["series"]), _errors(fits["mean"])
     print("mean", {k: f"{100 * v:+.3f} %" for k, v in m.items()})
-    worst_s = max(abs(s[k]) for k in WITHIN_1PCT)
-    worst_m = max(abs(m[k]) for k in WITHIN_1PCT)
+    worst_s = max(abs(s[k]) for k in RESOLVED_1PCT)
+    worst_m = max(abs(m[k]) for k in RESOLVED_1PCT)
     assert worst_m > 0.01 and worst_m > 3 * worst_s  # the mean force misses the 1 % target
+    assert abs(m["friction.decay"]) > 0.01  # and on the decay too (the series' valley ends within it)
     # and the driven model follows the record closer (same noise σ on both fits)
     assert fits["series"].signal_rms[0]["bit_torque"] < 0.6 * fits["mean"].signal_rms[0]["bit_torque"]
 
