@@ -145,8 +145,14 @@ def test_ctrl_c_swallowed_inside_a_block_still_stops_after_it(tmp_path, capsys, 
         return real(*a, **k)
 
     monkeypatch.setattr(ex, "run_block", swallowing)
+    # Ctrl-C as at a terminal: a suite started as a background job of a non-interactive shell
+    # inherits SIGINT ignored, and the sweep rightly leaves an ignored (or any custom) handler alone
+    previous = signal.signal(signal.SIGINT, signal.default_int_handler)
     out = tmp_path / "b.nc"
-    rc, _, err = _rc(capsys, BIF + ["-o", out])
+    try:
+        rc, _, err = _rc(capsys, BIF + ["-o", out])
+    finally:
+        signal.signal(signal.SIGINT, previous)
     assert rc == 130 and len(calls) == 2
     assert "4 finished points are saved" in err and "--resume" in err
 

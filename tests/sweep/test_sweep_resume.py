@@ -42,10 +42,17 @@ def _blocks(ck: Path) -> int:
     return len(list(ck.glob("block_*.npz")))
 
 
+def _default_sigint():
+    """In the child before exec: Ctrl-C as at a terminal. A suite started as a background job of a
+    non-interactive shell runs with SIGINT ignored, and an ignored signal stays ignored across exec."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
+
+
 def _start(argv, tmp_path):
     env = dict(os.environ, PYTHONUNBUFFERED="1")
     return subprocess.Popen([sys.executable, "-m", "stickslip.cli", *argv], cwd=tmp_path, env=env,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=_default_sigint)
 
 
 def _wait_for_blocks(proc, ck, n, timeout=60.0):
