@@ -171,8 +171,9 @@ def spread(n, ref, t, horizon, members, no_drop=False, speeds=None):
     every run; the row holds, per measure, the largest of their errors (a run's error below it is
     below what the start from rest determines)."""
     rows = []
+    cfg = config(n, rtol=1e-10, no_drop=no_drop)
     for k in range(1, members + 1):
-        w = engine_run(config(n, rtol=1e-10, no_drop=no_drop), repeats=1, top_speed=k * 1e-9)[3]
+        w = engine_run(cfg, repeats=1, top_speed=k * 1e-9)[3]
         rows.append(accuracy(w, ref, t, horizon))
         if speeds is not None:
             speeds[f"perturbed {k}"] = w
@@ -230,7 +231,7 @@ def print_tables(results):
         e = rows.get("engine 1e-06") or next(r for k, r in rows.items() if k.startswith("engine") and "states" in r)
         sc = next((r for k, r in rows.items() if k.startswith("scipy")), None)
         tail = f" {sc['ms']:.0f} | {sc['ms'] / e['ms']:.0f}× faster |" if sc else " — | — |"
-        print(f"| {n} | {e['states']} | {e['ms']:.1f} | {e['steps']} | {e['ns_per_state_step']:.1f} |" + tail)
+        print(f"| {n} | {e['states']} | {e['ms']:.1f} (rtol {e['rtol']:.0e}) | {e['steps']} | {e['ns_per_state_step']:.1f} |" + tail)
     print()
     print("| elements | run | ms/run | RMS error | tracks to | first breakaway | period | peak | stick fraction (abs.) | cycles |")
     print("|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|")
@@ -256,11 +257,12 @@ def plot_speeds(speeds, n, path, runs=("engine 1e-07", "scipy 1e-06")):
     for ax, (lo, hi) in zip(axes, [(0.0, DURATION), (16.0, 27.0)]):
         m = (t >= lo) & (t <= hi)
         for k in [k for k in speeds if k.startswith("perturbed")]:
-            ax.plot(t[m], speeds[k][m], color="0.6", lw=1.0, label="perturbed references" if k.endswith(" 1") else None)
+            ax.plot(t[m], speeds[k][m], color="0.6", lw=1.0, label="perturbed references (top started 1, 2, … nrad/s off rest)" if k.endswith(" 1") else None)
         ax.plot(t[m], speeds["reference"][m], "k", lw=1.2, label="reference (engine rtol 1e-10)")
         for name, style in zip(runs, ("C0--", "C3:")):
             if name in speeds:
-                ax.plot(t[m], speeds[name][m], style, lw=1.2, label=name)
+                solver, rtol = name.split()
+                ax.plot(t[m], speeds[name][m], style, lw=1.2, label=f"{solver} rtol {float(rtol):g}")
         ax.set_xlim(lo, hi)
         ax.set_xlabel("time (s)")
         ax.set_ylabel("bit speed (rad/s)")
