@@ -11,27 +11,24 @@ import math
 
 from .errors import ConfigError
 
-__all__ = ["to_si", "registry", "DIMENSIONS", "RPM_PER_RAD_S", "RAD_S_PER_RPM", "display_units", "UNIT_SYSTEMS"]
+__all__ = ["to_si", "registry", "DIMENSIONS", "RPM_PER_RAD_S", "RAD_S_PER_RPM", "display_units"]
 
 #: unit conversions of the display edge (plots, printed summaries): rpm per rad/s and back
 RPM_PER_RAD_S = 30.0 / math.pi
 RAD_S_PER_RPM = math.pi / 30.0
 
-#: the unit systems of printed and plotted output: quantity -> (SI per displayed unit, symbol)
-UNIT_SYSTEMS = {
-    "si": {"length": (1.0, "m"), "force": (1e3, "kN"), "torque": (1e3, "kN·m"), "force_per_length": (1.0, "N/m"),
-           "speed": (RAD_S_PER_RPM, "rpm"), "density": (1.0, "kg/m³")},
-    "field": {"length": (0.3048, "ft"), "force": (4448.2216152605, "klbf"), "torque": (1355.8179483314004, "kft·lbf"),
-              "force_per_length": (4.4482216152605 / 0.3048, "lbf/ft"), "speed": (RAD_S_PER_RPM, "rpm"),
-              "density": (119.82642731689663, "ppg")},
-}
-
-
 def display_units(system: str) -> dict:
-    """The display units of ``system`` ("si" or "field"), see :data:`UNIT_SYSTEMS`."""
-    if system not in UNIT_SYSTEMS:
-        raise ConfigError("--units", f"must be one of {', '.join(UNIT_SYSTEMS)}, got {system!r}")
-    return UNIT_SYSTEMS[system]
+    """The display units of ``system`` ("si" or "field") as ``{quantity: (SI per displayed unit,
+    symbol)}`` for the torque-and-drag output; the table is :mod:`stickslip.display`'s."""
+    from . import display
+
+    dims = {"length": "length", "force": "force", "torque": "torque", "force_per_length": "force_per_length",
+            "speed": "angular_speed", "density": "density"}
+    out = {}
+    for q, dim in dims.items():
+        label, factor = display.unit(dim, system=system)
+        out[q] = (1.0 / factor, label)
+    return out
 
 
 #: expected dimension name -> pint unit whose SI magnitude we return

@@ -180,7 +180,10 @@ def _run(args) -> int:
         warnings.simplefilter("always", CheckpointWarning)
         warnings.showwarning = _one_line_warnings(warnings.showwarning)
         try:
-            code = int(args.func(args) or 0)
+            from .. import display
+
+            with display.use(getattr(args, "units", "si")):  # --units: printed and plotted units
+                code = int(args.func(args) or 0)
             sys.stdout.flush()
             return code
         except BrokenPipeError:

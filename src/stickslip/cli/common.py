@@ -47,6 +47,13 @@ def _bare(text: str) -> bool:
     return True
 
 
+def add_units_option(p):
+    """``--units si|field``: the printed and plotted units (:mod:`stickslip.display`); checked when
+    the command runs (a bad value is one line, exit status 2)."""
+    p.add_argument("--units", default="si", metavar="si|field", help="printed and plotted units: si (rpm, m, kN, "
+                   "kN·m; default) or field (rpm, ft, klbf, kft·lbf); inputs take any unit either way, files stay SI")
+
+
 def deprecated(old: str, new: str):
     """One line on stderr: an option spelling that still works but is on its way out."""
     import sys

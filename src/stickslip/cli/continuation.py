@@ -8,7 +8,7 @@ Prints the located special points (Hopf, fold, grazing, period doubling) and wri
 
 from __future__ import annotations
 
-from .common import input_config_path, parse_sets
+from .common import add_units_option, input_config_path, parse_sets
 
 _EPILOG = ("example: stickslip continuation examples/full_scale.toml --vary top_drive.speed "
            "--from 20rpm --to 250rpm -o cont.nc --plot cont.png")
@@ -27,6 +27,7 @@ def register(sub):
     p.add_argument("--plot", metavar="PNG", help="write the diagram to this image")
     p.add_argument("--overlay", metavar="BIF.nc", help="draw the diagram over this brute-force bifurcation result")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
+    add_units_option(p)
     p.set_defaults(func=run)
 
 

@@ -3,7 +3,7 @@ and the linear stability of steady rotation."""
 
 from __future__ import annotations
 
-from .common import input_config_path, parse_sets
+from .common import add_units_option, input_config_path, parse_sets
 
 
 def register(sub):
@@ -11,13 +11,26 @@ def register(sub):
     p.add_argument("config", help="model config (TOML)")
     p.add_argument("--plot", metavar="PNG", help="write the reflection coefficient R(f) with the first modes marked")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
+    add_units_option(p)
     p.set_defaults(func=run)
 
 
+#: the dimension of each printed gain (:mod:`stickslip.display` shows it in SI or field units)
+_GAIN_DIMENSIONS = {"kp": "gain_torque_per_speed", "ki": "gain_torque_per_angle", "impedance": "gain_torque_per_speed",
+                    "torque_filter_time": "time"}
+
+
 def _gains(d):
-    units = {"kp": "N·m·s/rad", "ki": "N·m/rad", "impedance": "N·m·s/rad", "torque_filter_time": "s"}
-    return ", ".join(f"{k.removeprefix('top_drive.')} = {v:.6g} {units.get(k.removeprefix('top_drive.'), '')}".rstrip()
-                     for k, v in d.items() if not isinstance(v, (str, tuple)))
+    from .. import display
+
+    out = []
+    for k, v in d.items():
+        if isinstance(v, (str, tuple)):
+            continue
+        name = k.removeprefix("top_drive.")
+        label, f = display.unit(_GAIN_DIMENSIONS[name]) if name in _GAIN_DIMENSIONS else ("", 1.0)
+        out.append(f"{name} = {v * f:.6g} {label}".rstrip())
+    return ", ".join(out)
 
 
 def run(args) -> int:
@@ -41,7 +54,10 @@ def run(args) -> int:
     if s["impedance"] is None:
         print(f"impedance         - ({s['impedance_error']})")
     else:
-        print(f"impedance ζ       {s['impedance']:.6g} N·m·s/rad")
+        from .. import display
+
+        zu, zf = display.unit("gain_torque_per_speed")
+        print(f"impedance ζ       {s['impedance'] * zf:.6g} {zu}")
         print("R at first modes  " + ", ".join(f"{r:.4g}" for r in s["reflection_at_modes"]))
         for method, t in s.get("tunings", {}).items():
             print(f"tuning {method:<12}{t['top_drive.mode']}: {_gains(t)}")

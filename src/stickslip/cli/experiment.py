@@ -18,7 +18,7 @@ import sys
 from .._kernel.codes import is_failed
 from ..errors import ConfigError
 from ..units import RPM_PER_RAD_S as RPM
-from .common import EXIT_INCOMPLETE, finish_status, input_config_path, parse_sets, parse_window, print_metrics
+from .common import EXIT_INCOMPLETE, add_units_option, finish_status, input_config_path, parse_sets, parse_window, print_metrics
 
 _EPILOG = """examples:
   stickslip experiment analyze 175_completo.mat --channels examples/rig_channels.toml --window 37:41 --plot rig.png
@@ -40,6 +40,7 @@ def _measurement_options(p, window=True):
     p.add_argument("--stick-tolerance", metavar="SPEED",
                    help="stuck when |bit speed| <= this, e.g. '4 rpm' (default: max(4 rpm, 5 x noise))")
     p.add_argument("--cutoff", type=float, metavar="HZ", help="zero-phase low-pass of the signals first (Hz)")
+    add_units_option(p)
 
 
 def register(sub):
@@ -211,17 +212,7 @@ def run_analyze(args) -> int:
     curve = None
     if "bit_torque" in ds:
         curve = friction_curve(ds, window, **opts)
-        at = curve.attrs
-        print(f"breakaway torque {at['breakaway_torque_median']:.4g} N*m (median of "
-              f"{curve.sizes['stick_phase']} stick phases)")
-        print(f"slip torque     {at['slip_torque_mean']:.4g} N*m time mean, {at['slip_torque_dissipation']:.4g} N*m "
-              "dissipation-equivalent")
-        print("torque-speed curve (slip samples):")
-        print(f"  {'speed (rpm)':>12} {'torque (N*m)':>13} {'std':>7} {'samples':>8}")
-        for s, tq, sd, n in zip(curve.speed.values, curve.torque_mean.values, curve.torque_std.values,
-                                curve["count"].values):
-            if n:
-                print(f"  {s * RPM:12.1f} {tq:13.4g} {sd:7.3g} {int(n):8d}")
+        _print_curve(curve)
     if args.plot:
         from ..plotting.experiment import plot_analysis, save_figure
 
@@ -229,6 +220,25 @@ def run_analyze(args) -> int:
         fig = plot_analysis(ds, window, stretches=stretches, metrics=m, curve=curve, **opts)
         print(f"wrote {save_figure(fig, args.plot)}")
     return 0
+
+
+def _print_curve(curve):
+    """The measured friction curve in the display units (N·m, or ft·lbf with --units field)."""
+    from .. import display
+
+    at = curve.attrs
+    lab, f = display.unit("torque", small=True)
+    lab = "N*m" if display.current() == "si" else lab  # the SI spelling of this table since its first version
+    print(f"breakaway torque {at['breakaway_torque_median'] * f:.4g} {lab} (median of "
+          f"{curve.sizes['stick_phase']} stick phases)")
+    print(f"slip torque     {at['slip_torque_mean'] * f:.4g} {lab} time mean, {at['slip_torque_dissipation'] * f:.4g} "
+          f"{lab} dissipation-equivalent")
+    print("torque-speed curve (slip samples):")
+    print(f"  {'speed (rpm)':>12} {'torque (' + lab + ')':>13} {'std':>7} {'samples':>8}")
+    for s, tq, sd, n in zip(curve.speed.values, curve.torque_mean.values, curve.torque_std.values,
+                            curve["count"].values):
+        if n:
+            print(f"  {s * RPM:12.1f} {tq * f:13.4g} {sd * f:7.3g} {int(n):8d}")
 
 
 def run_identify(args) -> int:
@@ -486,9 +496,11 @@ def _write_comparison(exp, num, cmp, args):
 
 
 def _print_points(exp, key):
+    from .. import display
+
     units = exp[key].attrs.get("units", "")
-    scale = RPM if units == "rad/s" else 1.0
-    shown = "rpm" if units == "rad/s" else units
+    shown, scale = display.unit_of(units, small=True) if display.current() == "field" or units == "rad/s" \
+        else (units, 1.0)
     print(f"{key + ' (' + shown + ')':>16} {'regime':>12} {'max rpm':>8} {'min rpm':>8} {'mean rpm':>8} "
           f"{'period s':>8} {'stick':>6} {'window s':>12}")
     for j in range(exp.sizes[key]):

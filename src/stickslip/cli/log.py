@@ -7,7 +7,7 @@ from __future__ import annotations
 
 from ..errors import ConfigError
 from ..units import RPM_PER_RAD_S as RPM
-from .common import input_config_path
+from .common import add_units_option, input_config_path
 
 _EPILOG = """examples:
   stickslip log analyze run.xml --channels examples/log_channels.toml --plot log.png
@@ -34,6 +34,7 @@ def register(sub):
                    "around the log's point, e.g. 4x3")
     a.add_argument("-o", "--output", metavar="FILE.nc", help="write the analysis (netCDF)")
     a.add_argument("--plot", metavar="PNG", help="write the mud-log figure")
+    add_units_option(a)
     a.set_defaults(func=run_analyze)
 
 
@@ -105,13 +106,18 @@ def _print(ds):
     print(f"stands          {n}")
     if not n:
         return
+    from .. import display
+
+    (lu, lf), (fu, ff) = display.unit("length"), display.unit("force")
     pred = "predicted_regime" in ds
-    head = f"  {'#':>3} {'depth (m)':>15} {'RPM':>6} {'WOB kN':>7} {'sev ours':>8} {'sev torque':>10} {'observed':>11}"
+    head = (f"  {'#':>3} {'depth (' + lu + ')':>15} {'RPM':>6} {'WOB ' + fu:>7} {'sev ours':>8} {'sev torque':>10} "
+            f"{'observed':>11}")
     print(head + (f" {'predicted':>11} {'sev model':>9}" if pred else ""))
     for i in range(n):
         ours = float(ds["stand_severity_bit_speed"].values[i]) if "stand_severity_bit_speed" in ds else float("nan")
-        row = (f"  {i + 1:>3} {float(ds['stand_depth_top'].values[i]):>7.1f}-{float(ds['stand_depth_bottom'].values[i]):<7.1f} "
-               f"{float(ds['stand_rpm'].values[i]) * RPM:>6.1f} {float(ds['stand_wob'].values[i]) * 1e-3:>7.1f} "
+        top, bottom = float(ds["stand_depth_top"].values[i]) * lf, float(ds["stand_depth_bottom"].values[i]) * lf
+        row = (f"  {i + 1:>3} {top:>7.1f}-{bottom:<7.1f} "
+               f"{float(ds['stand_rpm'].values[i]) * RPM:>6.1f} {float(ds['stand_wob'].values[i]) * ff:>7.1f} "
                f"{ours:>8.3f} {float(ds['stand_severity_operator_torque'].values[i]):>10.3f} "
                f"{regimes[int(ds['stand_regime'].values[i])]:>11}")
         if pred:

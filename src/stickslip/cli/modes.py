@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .common import parse_sets
+from .common import add_units_option, parse_sets
 
 
 def register(sub):
@@ -15,6 +15,7 @@ def register(sub):
                    "free, or drive (the top drive with its controller); default fixed")
     p.add_argument("--bit", choices=BITS, default="free", help="bit boundary (default free)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
+    add_units_option(p)
     p.set_defaults(func=run)
 
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import argparse
 
-from .common import finish_status, input_config_path, parse_sets
+from .common import add_units_option, finish_status, input_config_path, parse_sets
 
 METHODS = ("sobol", "morris", "oat")
 
@@ -35,6 +35,7 @@ def register(sub):
                    "(volts for the rig; default 0.2-3 x nominal)")
     p.add_argument("--rpm-points", type=int, default=15, help="critical_rpm: grid values (default 15)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a nominal config value")
+    add_units_option(p)
     p.set_defaults(func=run, checkpoint=lambda a: a.file)
 
 

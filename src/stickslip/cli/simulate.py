@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from .._kernel.codes import is_failed
-from .common import finish_status, input_config_path, parse_sets, print_metrics
+from .common import add_units_option, finish_status, input_config_path, parse_sets, print_metrics
 
 
 def register(sub):
@@ -15,6 +15,7 @@ def register(sub):
                    "names its figure (extension .png, .pdf or .svg; none: .png): run.png writes run_timeseries.png, "
                    "run_phase.png, run_friction.png")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
+    add_units_option(p)
     p.add_argument("--normal-force", metavar="DATA", help="rig model: drive the brake friction with the normal force "
                    "(wob channel) measured in this file (.mat, .csv, .tdms; needs --channels)")
     p.add_argument("--channels", metavar="MAP.toml", help="channel map of the --normal-force file")

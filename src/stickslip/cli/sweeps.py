@@ -15,7 +15,7 @@ import sys
 
 from .._kernel.codes import is_failed
 from ..errors import ConfigError
-from .common import finish_status, input_config_path, parse_sets
+from .common import add_units_option, finish_status, input_config_path, parse_sets
 
 _EPILOG_B = ("example: stickslip bifurcation examples/full_scale.toml --vary top_drive.speed "
              "--values 20rpm:200rpm:37 --initial both -o bif.nc --plot bif.png")
@@ -39,6 +39,7 @@ def _common(p):
                    "(default: simulation.max_time or duration)")
     p.add_argument("--block-size", type=int, metavar="N", help="points per checkpointed block / dask task (default 256; 512 with continuation)")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
+    add_units_option(p)
     p.add_argument("--store-runs", metavar="N", help="after the sweep, simulate up to N points (evenly spread; 'all': "
                    "every point) with the same config and store their time series in the result, for "
                    "'stickslip explore' (a click on a point shows its run)")

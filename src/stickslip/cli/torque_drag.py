@@ -3,7 +3,7 @@
 
 from __future__ import annotations
 
-from .common import parse_sets
+from .common import add_units_option, parse_sets
 
 
 def register(sub):
@@ -16,8 +16,7 @@ def register(sub):
                    help="operation (default all: every one that applies; rotating_on_bottom needs bit.wob)")
     p.add_argument("-o", "--output", help="write the result dataset (netCDF)")
     p.add_argument("--plot", help="write the figure: profiles against depth, plan and section views (PNG/PDF/SVG)")
-    p.add_argument("--units", default="si", choices=("si", "field"), help="printed and plotted units: si "
-                   "(m, kN, kN·m) or field (ft, klbf, kft·lbf, rpm); inputs take any unit either way")
+    add_units_option(p)
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
     p.set_defaults(func=run)
 

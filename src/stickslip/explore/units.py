@@ -1,4 +1,5 @@
-"""The explorer's unit systems: SI, metric field units and US field units, per dimension.
+"""The explorer's unit systems: SI, metric field units and US field units, per dimension (the
+factors are :mod:`stickslip.display`'s, the one table of display units).
 
 Each entry is ``(label, factor from SI)``. Forces and torques of a laboratory rig (below 1 kN,
 1 kN·m) are shown in N, N·m, lbf, ft·lbf instead of their kilo forms.
@@ -12,36 +13,36 @@ from ..units import DIMENSIONS
 
 __all__ = ["SYSTEMS", "DEFAULT_SYSTEM", "unit_table"]
 
-LBF = 4.4482216152605  # N
-FT_LBF = 1.3558179483314004  # N·m
 RPM = 30.0 / math.pi
 
 #: unit systems: name -> readable name
 SYSTEMS = {"SI": "SI (rad/s, kN, kN·m)", "metric": "field, metric (rpm, kN, kN·m)",
            "US": "field, US (rpm, klbf, kft·lbf)"}
 DEFAULT_SYSTEM = "metric"
+#: the explorer's systems in :mod:`stickslip.display` (the one table of display units, by pint);
+#: "SI" is the metric one with speeds in rad/s
+_DISPLAY_SYSTEM = {"SI": "si", "metric": "si", "US": "field"}
+_TOGGLED = ("angular_speed", "force", "torque")
 
-_LARGE = {
-    "angular_speed": {"SI": ("rad/s", 1.0), "metric": ("rpm", RPM), "US": ("rpm", RPM)},
-    "force": {"SI": ("kN", 1e-3), "metric": ("kN", 1e-3), "US": ("klbf", 1e-3 / LBF)},
-    "torque": {"SI": ("kN·m", 1e-3), "metric": ("kN·m", 1e-3), "US": ("kft·lbf", 1e-3 / FT_LBF)},
-}
-_SMALL = {
-    "angular_speed": _LARGE["angular_speed"],
-    "force": {"SI": ("N", 1.0), "metric": ("N", 1.0), "US": ("lbf", 1.0 / LBF)},
-    "torque": {"SI": ("N·m", 1.0), "metric": ("N·m", 1.0), "US": ("ft·lbf", 1.0 / FT_LBF)},
-}
+
+def _shown(dim, system, small):
+    from .. import display
+
+    if dim == "angular_speed" and system == "SI":
+        return ("rad/s", 1.0)
+    return display.unit(dim, small=small, system=_DISPLAY_SYSTEM[system])
+
+
 _PRETTY = {"N*m": "N·m", "N*m/rad": "N·m/rad", "N*m*s/rad": "N·m·s/rad", "kg*m**2": "kg·m²", "N*s/rad": "N·s/rad",
            "V*s/rad": "V·s/rad", "N*m/A": "N·m/A", "kg/m**3": "kg/m³", "N*m/s": "N·m/s"}
 
 
 def unit_table(small: bool) -> dict:
     """``{dimension: {system: [label, factor]}}`` for every dimension of :data:`stickslip.units.DIMENSIONS`."""
-    base = _SMALL if small else _LARGE
     out = {}
     for dim, si in DIMENSIONS.items():
-        if dim in base:
-            out[dim] = {s: list(v) for s, v in base[dim].items()}
+        if dim in _TOGGLED:
+            out[dim] = {s: list(_shown(dim, s, small)) for s in SYSTEMS}
         else:
             label = _PRETTY.get(si, si)
             out[dim] = {s: [label, 1.0] for s in SYSTEMS}

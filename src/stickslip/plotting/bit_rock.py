@@ -16,17 +16,20 @@ def _shade(ax, t, mask, color, label):
 
 def plot_bit_rock(ds, *, ax=None, window=None):
     """Four panels sharing time: WOB (kN), torque on bit (kN·m), depth of cut per revolution (mm),
-    bit speed (rpm) and axial speed (m/h); stuck phases grey, lifted phases red. Returns the figure."""
+    bit speed (rpm) and axial speed (m/h), or the field units of :mod:`stickslip.display`; stuck phases grey, lifted phases red. Returns the figure."""
     import matplotlib.pyplot as plt
 
     if ax is None:
         fig, ax = plt.subplots(4, 1, figsize=(9, 8), sharex=True, constrained_layout=True)
     else:
         fig = ax[0].figure
+    from .. import display
+
+    (fu, ff), (tu, tf), (cu, cf), (vu, vf) = (display.unit(q) for q in ("force", "torque", "depth_of_cut", "speed"))
     d = ds if window is None else ds.sel(time=slice(*window))
     t = d.time.values
-    series = ((d.wob * 1e-3, "WOB (kN)"), (d.bit_torque * 1e-3, "torque on bit (kN·m)"),
-              (d.depth_of_cut * 1e3, "depth of cut (mm/rev)"), (d.bit_speed * RPM, "bit speed (rpm)"))
+    series = ((d.wob * ff, f"WOB ({fu})"), (d.bit_torque * tf, f"torque on bit ({tu})"),
+              (d.depth_of_cut * cf, f"depth of cut ({cu})"), (d.bit_speed * RPM, "bit speed (rpm)"))
     for a, (v, label) in zip(ax, series):
         a.plot(t, v, lw=0.9, color="C0")
         a.set_ylabel(label)
@@ -34,13 +37,13 @@ def plot_bit_rock(ds, *, ax=None, window=None):
         _shade(a, t, d.lifted.values > 0, "C3", "lifted (bit bounce)")
         a.grid(alpha=0.3)
     ax2 = ax[3].twinx()
-    ax2.plot(t, d.bit_axial_speed * 3600.0, lw=0.7, color="C1")
-    ax2.set_ylabel("axial speed (m/h)", color="C1")
+    ax2.plot(t, d.bit_axial_speed * vf, lw=0.7, color="C1")
+    ax2.set_ylabel(f"axial speed ({vu})", color="C1")
     ax[0].legend(loc="upper right", fontsize=8, ncol=2)
     regime = ds.attrs.get("steady_regime", "")
     frac = (f"stuck {ds.attrs.get('steady_stick_fraction', float('nan')):.0%}, "
             f"lifted {ds.attrs.get('steady_bounce_fraction', float('nan')):.1%} of the last half")
-    ax[0].set_title(f"RGD bit at {ds.attrs['surface_speed'] * RPM:.0f} rpm, W₀ = {ds.attrs['load'] * 1e-3:.0f} kN"
+    ax[0].set_title(f"RGD bit at {ds.attrs['surface_speed'] * RPM:.0f} rpm, W₀ = {ds.attrs['load'] * ff:.0f} {fu}"
                     f" — {regime} ({frac})")
     ax[-1].set_xlabel("time (s)")
     return fig
@@ -62,8 +65,11 @@ def plot_bit_rock_map(ds, *, ax=None, speeds=20):
         fig, ax = plt.subplots(1, 2, figsize=(11, 4.6), sharey=True, constrained_layout=True)
     else:
         fig = ax[0].figure
+    from .. import display
+
     x, y = ds[xd].values * RPM, ds[yd].values
-    yscale, ylabel = (1e-3, "hook load W₀ (kN)") if yd == "hoist.load" else (3600.0, "ROP (m/h)")
+    yu, yscale = display.unit("force" if yd == "hoist.load" else "speed")
+    ylabel = f"hook load W₀ ({yu})" if yd == "hoist.load" else f"ROP ({yu})"
     cfg = load_config(__import__("tomllib").loads(ds.attrs["config"]))
     cfg = cfg.replace({xd: float(ds[xd].values[0]), yd: float(ds[yd].values[0])})
     w = np.linspace(ds[xd].values.min(), ds[xd].values.max(), speeds)

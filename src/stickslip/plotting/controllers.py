@@ -36,7 +36,10 @@ def plot_reflection(configs, path=None, *, labels=None, frequencies=None, ax=Non
     ax.set_ylim(0.0, 1.1)
     ax.set_xlabel("frequency (Hz)")
     ax.set_ylabel("reflection coefficient R")
-    ax.set_title(f"Torsional reflection at the top (ζ = {R.attrs['impedance']:.4g} N·m·s/rad)")
+    from .. import display
+
+    zu, zf = display.unit("gain_torque_per_speed")
+    ax.set_title(f"Torsional reflection at the top (ζ = {R.attrs['impedance'] * zf:.4g} {zu})")
     ax.grid(True, which="both", alpha=0.3)
     ax.legend(loc="lower left", fontsize=8)
     if path is not None:

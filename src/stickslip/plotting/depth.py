@@ -23,19 +23,23 @@ def plot_depth_time(ds, *, variable="string_speed", window=None):
     zoom = tw > 0 and float(ds.time.values[-1]) - t0 > 10 * tw
     fig, axes = plt.subplots(1, 2 if zoom else 1, figsize=(12 if zoom else 9, 4.5), constrained_layout=True,
                              squeeze=False, gridspec_kw={"width_ratios": [2, 1]} if zoom else None)
-    scale, label = (RPM, "speed (rpm)") if variable == "string_speed" else (1e-3, "torque (kN·m)")
+    from .. import display
+
+    tq, tf = display.unit("torque")
+    lu, lf = display.unit("length")
+    scale, label = (RPM, "speed (rpm)") if variable == "string_speed" else (tf, f"torque ({tq})")
     spans = [window] + ([(t0, t0 + 5 * tw)] if zoom else [])
     whole = (ds if window is None else ds.sel(time=slice(*window)))[variable].values * scale
     lim = dict(vmin=float(np.nanmin(whole)), vmax=float(np.nanmax(whole)))
     for ax, span in zip(axes[0], spans):
         d = ds if span is None else ds.sel(time=slice(*span))
-        mesh = ax.pcolormesh(d.time.values, d.depth.values, d[variable].values.T * scale, shading="auto",
+        mesh = ax.pcolormesh(d.time.values, d.depth.values * lf, d[variable].values.T * scale, shading="auto",
                              cmap="viridis", rasterized=True, **lim)
-        ax.set_ylim(float(d.depth.values[-1]), 0.0)
+        ax.set_ylim(float(d.depth.values[-1]) * lf, 0.0)
         ax.set_xlabel("time (s)")
-        ax.set_ylabel("measured depth (m)")
+        ax.set_ylabel(f"measured depth ({lu})")
         if tw > 0 and span is not None:
-            L = float(d.depth.values[-1])
+            L = float(d.depth.values[-1]) * lf
             ax.plot([span[0] + q * tw for q in range(5)], [0, L, 0, L, 0], "w--", lw=0.8,
                     label=f"Σ L/c = {tw:.3g} s, down and back")
             ax.legend(loc="lower right", fontsize=8)

@@ -1,6 +1,6 @@
 """Plots of measured runs: analysis, identification overlay, experimental vs numerical diagrams.
 
-Speeds in rpm, torques in N·m (the rig). Each function takes ``ax=`` (one axes, or a sequence of
+Speeds in rpm, torques in N·m (the rig; ft·lbf with ``--units field``, :mod:`stickslip.display`). Each function takes ``ax=`` (one axes, or a sequence of
 axes for the multi-panel figures) and returns the figure; matplotlib is imported inside.
 """
 
@@ -73,6 +73,7 @@ def plot_analysis(ds, window=None, *, stretches=None, metrics=None, curve=None, 
     )
 
     opts = {"stick_tolerance": stick_tolerance, "cutoff": cutoff}
+    tu, tf = _torque_unit()
     t = ds.time.values
     win = window or (float(t[0]), float(t[-1]))
     if stretches is None:
@@ -96,9 +97,9 @@ def plot_analysis(ds, window=None, *, stretches=None, metrics=None, curve=None, 
     a0.set_ylabel("speed (rpm)")
     if "bit_torque" in ds:
         tw = a0.twinx()
-        tw.plot(t, ds.bit_torque.values, lw=0.4, color="0.35", alpha=0.6, label="torque on bit")
-        tw.set_ylabel("torque on bit (N·m)")
-        tw.set_ylim(0, max(1.0, float(np.nanmax(ds.bit_torque.values))) * 2.6)
+        tw.plot(t, ds.bit_torque.values * tf, lw=0.4, color="0.35", alpha=0.6, label="torque on bit")
+        tw.set_ylabel(f"torque on bit ({tu})")
+        tw.set_ylim(0, max(1.0, float(np.nanmax(ds.bit_torque.values * tf))) * 2.6)
         h2, l2 = tw.get_legend_handles_labels()
     else:
         h2, l2 = [], []
@@ -135,19 +136,19 @@ def plot_analysis(ds, window=None, *, stretches=None, metrics=None, curve=None, 
     # (c) torque-speed curve
     if curve is not None:
         sel = (t >= win[0]) & (t <= win[1])
-        a2.plot(ds.bit_speed.values[sel] * RPM, ds.bit_torque.values[sel], ".", ms=1, color="0.6", alpha=0.5,
+        a2.plot(ds.bit_speed.values[sel] * RPM, ds.bit_torque.values[sel] * tf, ".", ms=1, color="0.6", alpha=0.5,
                 label="samples")
         ok = curve["count"].values > 0
-        a2.errorbar(curve.speed.values[ok] * RPM, curve.torque_mean.values[ok], yerr=curve.torque_std.values[ok],
+        a2.errorbar(curve.speed.values[ok] * RPM, curve.torque_mean.values[ok] * tf, yerr=curve.torque_std.values[ok] * tf,
                     fmt="o-", ms=3, color="C0", lw=1.2, capsize=2, label="slip: binned mean ± std")
         bt = curve.breakaway_torque.values
         if bt.size:
-            a2.plot(np.zeros(bt.size), bt, "v", color="C3", ms=5,
-                    label=f"breakaway torque (median {curve.attrs['breakaway_torque_median']:.2f} N·m)")
-        a2.axhline(curve.attrs["slip_torque_dissipation"], color="C2", ls="--", lw=1,
-                   label=f"dissipation-equivalent slip torque {curve.attrs['slip_torque_dissipation']:.2f} N·m")
+            a2.plot(np.zeros(bt.size), bt * tf, "v", color="C3", ms=5,
+                    label=f"breakaway torque (median {curve.attrs['breakaway_torque_median'] * tf:.2f} {tu})")
+        a2.axhline(curve.attrs["slip_torque_dissipation"] * tf, color="C2", ls="--", lw=1,
+                   label=f"dissipation-equivalent slip torque {curve.attrs['slip_torque_dissipation'] * tf:.2f} {tu}")
         a2.set_xlabel("bit speed (rpm)")
-        a2.set_ylabel("torque on bit (N·m)")
+        a2.set_ylabel(f"torque on bit ({tu})")
         a2.set_title("Torque–speed (friction) curve of the window", fontsize=9)
         a2.legend(loc="lower left", fontsize=7)
         a2.grid(alpha=0.3)
@@ -267,11 +268,14 @@ def plot_bifurcation_comparison(exp, num=None, *, comparison=None, ax=None, titl
     else:
         fig = ax[0].figure
     a0, a1 = ax[0], ax[1]
+    from .. import display
+
     xu = exp[key].attrs.get("units", "")
     name = exp[key].attrs.get("long_name", key)
     xscale, xlabel = 1.0, f"{name}, {key} ({xu})"
-    if xu == "rad/s":
-        xscale, xlabel = RPM, f"{name}, {key} (rpm)"
+    if xu == "rad/s" or display.current() != "si":
+        shown, xscale = display.unit_of(xu, small=True)
+        xlabel = f"{name}, {key} ({shown})"
     xe = exp[key].values * xscale
     regimes = exp["regime"].values
     markers = {"stick-slip": "o", "oscillating": "s", "steady": "D", "stuck": "X", "unknown": "x"}
@@ -356,6 +360,13 @@ def _mean_cycles(ax, mcyc, pcyc, label):
     ax.set_ylabel("bit speed (rpm)")
     ax.legend(loc="upper left", fontsize=7)
     ax.grid(alpha=0.3)
+
+
+def _torque_unit():
+    """(label, factor) of the rig's torques: N·m, or ft·lbf with ``--units field``."""
+    from .. import display
+
+    return display.unit("torque", small=True)
 
 
 def plot_output_fit(result, *, ax=None, cycles=4, title=None):

@@ -22,8 +22,13 @@ def _runs(mask):
 
 
 def plot_log_analysis(ds, *, max_windows=4):
-    """The figure (see the module docstring); on-bottom drilling samples against hole depth."""
+    """The figure (see the module docstring); on-bottom drilling samples against hole depth, in the
+    display units in use (:mod:`stickslip.display`: m, kN, kN·m or ft, klbf, kft·lbf)."""
     import matplotlib.pyplot as plt
+
+    from .. import display
+
+    (lu, lf), (fu, ff), (tu, tf) = (display.unit(q) for q in ("length", "force", "torque"))
 
     names = json.loads(ds.attrs.get("regime_names", '["n/a", "steady", "oscillating", "stick-slip"]'))
     windows = "window_regime" in ds and ds.sizes.get("stand", 0) > 0
@@ -33,7 +38,7 @@ def plot_log_analysis(ds, *, max_windows=4):
     tracks = [fig.add_subplot(grid[0, 0])]
     tracks += [fig.add_subplot(grid[0, i], sharey=tracks[0]) for i in range(1, 5)]
     drill = ds["activity"].values == 1
-    depth = ds["hole_depth"].values
+    depth = ds["hole_depth"].values * lf
     if not drill.any():
         drill = np.isfinite(depth)
     d = depth[drill]
@@ -41,23 +46,23 @@ def plot_log_analysis(ds, *, max_windows=4):
            + [(ds[v].values[drill] * RPM, label, c) for v, label, c in
               (("downhole_rpm", "downhole", "tab:blue"), ("bit_speed_estimate", "bit, estimated", "tab:purple"))
               if v in ds], "RPM (rpm)")
-    _track(tracks[1], d, [(ds["surface_torque"].values[drill] * 1e-3, "surface", "k")], "torque (kN·m)")
-    _track(tracks[2], d, [(ds["wob"].values[drill] * 1e-3, "WOB", "k")], "WOB (kN)")
+    _track(tracks[1], d, [(ds["surface_torque"].values[drill] * tf, "surface", "k")], f"torque ({tu})")
+    _track(tracks[2], d, [(ds["wob"].values[drill] * ff, "WOB", "k")], f"WOB ({fu})")
     sev = [(ds[v].values[drill], label, c) for v, label, c in
            (("severity_bit_speed", "(max−min)/(2·mean) bit speed (ours)", "tab:red"),
             ("severity_operator_torque", "(max−min)/mean surface torque (operator)", "k"),
             ("severity_operator_downhole_rpm", "(max−min)/mean downhole RPM (operator)", "tab:blue")) if v in ds]
     _track(tracks[3], d, sev, "severity (1)")
     _shade(tracks[:4], d, ds["regime"].values[drill] == 3)
-    _verdicts(tracks[4], ds, names)
+    _verdicts(tracks[4], ds, names, lf)
     tracks[0].invert_yaxis()
-    tracks[0].set_ylabel("hole depth (m)")
+    tracks[0].set_ylabel(f"hole depth ({lu})")
     for ax in tracks[1:]:
         ax.tick_params(labelleft=False)
     fig.suptitle(f"{ds.attrs.get('source', 'log')}: on-bottom drilling ({int(drill.sum())} samples); "
                  "stick-slip windows shaded")
     for i in range(n_win):
-        _window(fig.add_subplot(grid[1, i]), ds, i, names)
+        _window(fig.add_subplot(grid[1, i]), ds, i, names, (lu, lf), (fu, ff))
     return fig
 
 
@@ -78,12 +83,12 @@ def _shade(axes, depth, stick):
             ax.axhspan(d[a], d[b], color="tab:red", alpha=0.12, lw=0)
 
 
-def _verdicts(ax, ds, names):
+def _verdicts(ax, ds, names, lf):
     ax.set_xlim(0, 2)
     ax.set_xticks([0.5, 1.5], ["observed", "predicted"] if "predicted_regime" in ds else ["observed", ""])
     ax.set_xlabel("regime per stand")
     for i in range(ds.sizes.get("stand", 0)):
-        top, bottom = float(ds["stand_depth_top"].values[i]), float(ds["stand_depth_bottom"].values[i])
+        top, bottom = float(ds["stand_depth_top"].values[i]) * lf, float(ds["stand_depth_bottom"].values[i]) * lf
         obs = int(ds["stand_regime"].values[i])
         ax.axhspan(top, bottom, xmin=0, xmax=0.5, color=_REGIME_COLOURS[obs])
         text = f"{names[obs]}\n{float(ds['stand_severity_bit_speed'].values[i]):.2f}" if "stand_severity_bit_speed" in ds \
@@ -96,17 +101,18 @@ def _verdicts(ax, ds, names):
                     ha="center", va="center", fontsize=7)
 
 
-def _window(ax, ds, i, names):
+def _window(ax, ds, i, names, length, force):
     from matplotlib.colors import ListedColormap
 
-    x, y = ds["window_rpm"].values[i] * RPM, ds["window_wob"].values[i] * 1e-3
+    (lu, lf), (fu, ff) = length, force
+    x, y = ds["window_rpm"].values[i] * RPM, ds["window_wob"].values[i] * ff
     cmap = ListedColormap([_REGIME_COLOURS[k] for k in range(4)])
     ax.pcolormesh(x, y, ds["window_regime"].values[i].T, cmap=cmap, vmin=-0.5, vmax=3.5, shading="nearest")
-    ax.plot(float(ds["stand_rpm"].values[i]) * RPM, float(ds["stand_wob"].values[i]) * 1e-3, "k*", ms=12,
+    ax.plot(float(ds["stand_rpm"].values[i]) * RPM, float(ds["stand_wob"].values[i]) * ff, "k*", ms=12,
             label="the log")
     ax.set_xlabel("surface RPM (rpm)")
-    ax.set_ylabel("WOB (kN)")
-    ax.set_title(f"stand {i + 1}, {float(ds['stand_depth_bottom'].values[i]):.0f} m", fontsize=9)
+    ax.set_ylabel(f"WOB ({fu})")
+    ax.set_title(f"stand {i + 1}, {float(ds['stand_depth_bottom'].values[i]) * lf:.0f} {lu}", fontsize=9)
     if i == 0:
         from matplotlib.patches import Patch
 

@@ -1,6 +1,7 @@
 """Plots of one run: time series, phase portrait (limit cycle), friction torque vs bit speed.
 
-Axes in engineer's units: rpm for speeds, kN·m (drill string) or N·m (rig) for torques.
+Axes in engineer's units: rpm for speeds, kN·m (drill string) or N·m (rig) for torques, or the field
+units of :mod:`stickslip.display` (kft·lbf, ft·lbf).
 """
 
 from __future__ import annotations
@@ -14,8 +15,12 @@ __all__ = ["plot_timeseries", "plot_phase", "plot_friction", "plot_run", "torque
 
 
 def torque_unit(ds):
-    """(scale, label) for torques: kN·m for a drill string, N·m for the rig."""
-    return (1e-3, "kN·m") if ds.attrs.get("model") in ("drill_string", "multi_section") else (1.0, "N·m")
+    """(scale, label) for torques: kN·m for a drill string, N·m for the rig (kft·lbf, ft·lbf with
+    ``--units field``, :mod:`stickslip.display`)."""
+    from .. import display
+
+    label, scale = display.unit("torque", small=ds.attrs.get("model") not in ("drill_string", "multi_section"))
+    return scale, label
 
 
 def _title(ds, what):

@@ -29,10 +29,18 @@ _PRETTY = {"N*m": "N·m", "N*m/rad": "N·m/rad", "N*m*s/rad": "N·m·s/rad", "kg
            "N*s/rad": "N·s/rad", "V*s/rad": "V·s/rad", "N*m/A": "N·m/A", "kg/m**3": "kg/m³", "": "–", "1": "–"}
 
 
-def _scale(units):
-    """(factor, label) to show a quantity of ``units``: rad/s in rpm, the rest as is (pretty)."""
+def _scale(units, values=None):
+    """(factor, label) to show a quantity of ``units``: rad/s in rpm, the rest as is (pretty); with
+    ``--units field`` (:mod:`stickslip.display`) forces, torques, lengths in field units (``values``:
+    below 1 kN or 1 kN·m they are shown without the kilo)."""
+    from .. import display
+
     if units == "rad/s":
         return RPM, "rpm"
+    if display.current() != "si" and units not in ("", "1"):
+        small = values is not None and bool(np.nanmax(np.abs(values)) < 1e3)
+        label, factor = display.unit_of(units, small=small)
+        return factor, label
     return 1.0, _PRETTY.get(units, units)
 
 
@@ -41,7 +49,7 @@ def param_label(ds, j, *, with_range=True) -> str:
     key = str(ds.param.values[j])
     if not with_range:
         return key
-    f, u = _scale(str(ds.units.values[j]))
+    f, u = _scale(str(ds.units.values[j]), [float(ds.low[j]), float(ds.high[j])])
     lo, hi = float(ds.low[j]) * f, float(ds.high[j]) * f
     dist = str(ds.distribution.values[j])
     rng = f"{lo:.3g}–{hi:.3g} {u}" if u != "–" else f"{lo:.3g}–{hi:.3g}"

@@ -29,10 +29,10 @@ def _path_views(ax_plan, ax_sec, north, east, tvd, u):
     ax_sec.set_aspect("equal", adjustable="datalim")
 
 
-def plot_torque_drag(ds, *, units="si"):
+def plot_torque_drag(ds, *, units=None):
     """Tension, normal force per length and torque against measured depth for each operation, and
     the plan and section views of the well; ``units`` "si" (m, kN, kN·m) or "field" (ft, klbf,
-    kft·lbf). Returns the figure."""
+    kft·lbf); default: the system in use (:func:`stickslip.display.use`). Returns the figure."""
     import matplotlib.pyplot as plt
 
     u = display_units(units)
@@ -63,7 +63,7 @@ def plot_torque_drag(ds, *, units="si"):
     return fig
 
 
-def plot_survey(ds, *, units="si"):
+def plot_survey(ds, *, units=None):
     """Plan and section views of a survey dataset, with its dogleg severity against depth."""
     import matplotlib.pyplot as plt
 

@@ -16,7 +16,7 @@ from ..config import load_config
 from ..errors import ConfigError
 from ..units import DIMENSIONS, to_si
 
-__all__ = ["DISPLAY", "display_units", "key_dimension", "key_units", "parse_spec", "sweep_values"]
+__all__ = ["display_units", "key_dimension", "key_units", "parse_spec", "sweep_values"]
 
 _NUMBER = re.compile(r"^\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*$")
 
@@ -163,26 +163,24 @@ def format_value(v: float) -> str:
     return f"{v:.6g}" if math.isfinite(v) else str(v)
 
 
-#: engineer's display units of a dimension: (unit label, factor from SI)
-DISPLAY = {
-    "angular_speed": ("rpm", 30.0 / math.pi),
-    "force": ("kN", 1e-3),
-    "torque": ("kN·m", 1e-3),
-    "time": ("s", 1.0),
-    "inverse_angular_speed": ("s/rad", 1.0),
-    "voltage": ("V", 1.0),
-    "dimensionless": ("", 1.0),
-}
-
-
 def display_units(dim: str, values=None) -> tuple[str, float]:
-    """``(label, factor)`` to show SI values of a dimension in engineer's units (rpm, kN, kN·m).
+    """``(label, factor)`` to show SI values of a dimension in the display units in use
+    (:mod:`stickslip.display`: rpm, kN, kN·m; with ``--units field`` klbf, kft·lbf, ft).
 
-    Forces and torques below 1 kN (kN·m) — a laboratory rig — are shown in N (N·m).
+    Forces and torques below 1 kN (kN·m) — a laboratory rig — are shown without the kilo (N, N·m;
+    lbf, ft·lbf).
     """
-    label, factor = DISPLAY.get(dim, (key_units(dim) if dim in DIMENSIONS else "", 1.0))
+    from .. import display
+
+    small = False
     if values is not None and dim in ("force", "torque"):
         v = np.abs(np.asarray(values, dtype=float))
-        if v.size and np.nanmax(v) < 1e3:
-            label, factor = ("N" if dim == "force" else "N·m"), 1.0
-    return label, factor
+        small = bool(v.size and np.nanmax(v) < 1e3)
+    if dim in ("time", "inverse_angular_speed", "voltage", "dimensionless"):
+        return {"time": "s", "inverse_angular_speed": "s/rad", "voltage": "V", "dimensionless": ""}[dim], 1.0
+    if dim not in DIMENSIONS:
+        return "", 1.0
+    if dim not in ("angular_speed", "force", "torque") and display.current() == "si":
+        return key_units(dim), 1.0  # SI as stored (a swept length in m, a ROP in m/s)
+    label, factor = display.unit(dim, small=small)
+    return (key_units(dim) if label == DIMENSIONS[dim] else label), factor
