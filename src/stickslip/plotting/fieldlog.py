@@ -22,7 +22,8 @@ def _runs(mask):
 
 
 def plot_log_analysis(ds, *, max_windows=4):
-    """The figure (see the module docstring); on-bottom drilling samples against hole depth, in the
+    """The figure (see the module docstring); on-bottom drilling samples against hole depth (a log
+    without on-bottom drilling: every sample against bit depth), in the
     display units in use (:mod:`stickslip.display`: m, kN, kN·m or ft, klbf, kft·lbf)."""
     import matplotlib.pyplot as plt
 
@@ -38,8 +39,9 @@ def plot_log_analysis(ds, *, max_windows=4):
     tracks = [fig.add_subplot(grid[0, 0])]
     tracks += [fig.add_subplot(grid[0, i], sharey=tracks[0]) for i in range(1, 5)]
     drill = ds["activity"].values == 1
-    depth = ds["hole_depth"].values * lf
-    if not drill.any():
+    depth, against = ds["hole_depth"].values * lf, "hole depth"
+    if not drill.any():  # no on-bottom drilling (a trip, a workover): every sample, at the bit
+        depth, against = ds["bit_depth"].values * lf, "bit depth"
         drill = np.isfinite(depth)
     d = depth[drill]
     _track(tracks[0], d, [(ds["surface_rpm"].values[drill] * RPM, "surface", "k")]
@@ -56,11 +58,11 @@ def plot_log_analysis(ds, *, max_windows=4):
     _shade(tracks[:4], d, ds["regime"].values[drill] == 3)
     _verdicts(tracks[4], ds, names, lf)
     tracks[0].invert_yaxis()
-    tracks[0].set_ylabel(f"hole depth ({lu})")
+    tracks[0].set_ylabel(f"{against} ({lu})")
     for ax in tracks[1:]:
         ax.tick_params(labelleft=False)
-    fig.suptitle(f"{ds.attrs.get('source', 'log')}: on-bottom drilling ({int(drill.sum())} samples); "
-                 "stick-slip windows shaded")
+    what = "on-bottom drilling" if against == "hole depth" else "no on-bottom drilling: every sample at its bit depth"
+    fig.suptitle(f"{ds.attrs.get('source', 'log')}: {what} ({int(drill.sum())} samples); stick-slip windows shaded")
     for i in range(n_win):
         _window(fig.add_subplot(grid[1, i]), ds, i, names, (lu, lf), (fu, ff))
     return fig
