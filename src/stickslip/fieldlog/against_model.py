@@ -3,7 +3,9 @@ and the operating window (RPM × WOB) at the stand's depth with the log's point 
 
 For each on-bottom stand of an analysis (:func:`stickslip.fieldlog.analyze_log`) the well
 (``model = "multi_section"``) is set to the stand: its first section (the drill pipe) lengthened or
-shortened so that the string reaches the stand's mean bit depth, the element count held at the
+shortened so that the string reaches the stand's bit depth — with a ``[well]`` and
+``[[component]]`` config, ``well.bit_depth`` set to it, so the top component is stretched to the
+surface and the wall contact follows the well's torque and drag at that depth — the element count held at the
 well's own (so one compiled engine serves every stand), the top-drive speed and the WOB at the
 stand's means. It is simulated from rest (the config's ``[simulation]``) and its steady-state
 metrics (:func:`stickslip.metrics`) give the predicted regime and severity (stickslip's
@@ -43,16 +45,28 @@ def stand_config(config, depth, rpm, wob):
         raise DataError("well", f"the model against the log needs a multi_section well, got {cfg.model!r}")
     n = int(cfg.params.elements)
     d = cfg.to_dict()
-    lengths = [s.length for s in _sections(cfg)]
-    pipe = depth - sum(lengths[1:])
-    if not pipe > 0:
-        raise DataError("well", f"a bit depth of {depth:.1f} m is above the bottom-hole assembly "
-                                f"({sum(lengths[1:]):.1f} m)")
-    d["section"][0]["length"] = float(pipe)
+    if "component" in d:  # [well] + [[component]]: the well's own string reaching the bit depth
+        _reach_components(d, depth)
+    else:
+        lengths = [s.length for s in _sections(cfg)]
+        pipe = depth - sum(lengths[1:])
+        if not pipe > 0:
+            raise DataError("well", f"a bit depth of {depth:.1f} m is above the bottom-hole assembly "
+                                    f"({sum(lengths[1:]):.1f} m)")
+        d["section"][0]["length"] = float(pipe)
     d["discretization"] = {"elements": n}
     d.setdefault("top_drive", {})["speed"] = float(rpm)
     d.setdefault("bit", {})["wob"] = float(wob)
     return load_config(d)
+
+
+def _reach_components(d, depth):
+    """``[[component]]`` listed from the bit up, the top one stretched to the surface: the string at
+    bit depth ``depth`` is the same components with ``well.bit_depth = depth`` (the survey extended
+    along its last direction below its last station); its wall contact comes from that well's
+    torque and drag, as for the whole well. A depth above the components below the top one is
+    refused when the config is loaded (one line naming the component)."""
+    d["well"]["bit_depth"] = float(depth)
 
 
 def _sections(cfg):

@@ -171,6 +171,7 @@ def plot_identification(result, *, ax=None, cycles=4, title=None):
     import numpy as np
 
     fig, (a0, a1, a2) = _axes(ax, [["A", "A"], ["B", "C"]], (11, 7.5))
+    tu, tf = _torque_unit()
     sim = result.simulation
     mc, sc = result.measured_cycle, result.simulated_cycle
     meas_ds = result.measured_dataset
@@ -223,16 +224,16 @@ def plot_identification(result, *, ax=None, cycles=4, title=None):
     w0, w1 = result.window
     sel = (tm >= w0) & (tm <= w1)
     if "bit_torque" in meas_ds:
-        a2.plot(meas_ds.bit_speed.values[sel] * RPM, meas_ds.bit_torque.values[sel], ".", ms=1, color="0.65",
+        a2.plot(meas_ds.bit_speed.values[sel] * RPM, meas_ds.bit_torque.values[sel] * tf, ".", ms=1, color="0.65",
                 alpha=0.5, label="measured samples")
-    a2.plot(curve.speed.values[ok] * RPM, curve.torque_mean.values[ok], "o-", color="k", ms=3, lw=1.2,
+    a2.plot(curve.speed.values[ok] * RPM, curve.torque_mean.values[ok] * tf, "o-", color="k", ms=3, lw=1.2,
             label="measured slip curve (binned)")
     ts = sim.time.values
     ss = (ts >= result.sim_window[0]) & (ts <= result.sim_window[1])
-    a2.plot(sim.bit_speed.values[ss] * RPM, sim.bit_torque.values[ss], "-", color="C3", lw=1.0,
+    a2.plot(sim.bit_speed.values[ss] * RPM, sim.bit_torque.values[ss] * tf, "-", color="C3", lw=1.0,
             label="fitted model")
     a2.set_xlabel("bit speed (rpm)")
-    a2.set_ylabel("torque on bit (N·m)")
+    a2.set_ylabel(f"torque on bit ({tu})")
     a2.set_title("Torque–speed curve", fontsize=9)
     a2.legend(loc="lower left", fontsize=7)
     a2.grid(alpha=0.3)
@@ -387,8 +388,9 @@ def plot_output_fit(result, *, ax=None, cycles=4, title=None):
     a0.set_title(title or f"Output-error fit, window {t0:g}–{t1:g} s ({len(result.windows)} window(s) jointly, "
                           f"χ²/dof {result.chi2_reduced:.3g})", fontsize=10)
     if "bit_torque" in ds:
-        _resynchronised(a1, ds, sim, mc.breaks, sb, "bit_torque", 1.0, cycles, "model")
-        a1.set_ylabel("torque on bit (N·m)")
+        tu, tf = _torque_unit()
+        _resynchronised(a1, ds, sim, mc.breaks, sb, "bit_torque", tf, cycles, "model")
+        a1.set_ylabel(f"torque on bit ({tu})")
         a1.set_xlabel("time from a breakaway (s)")
     opts = {"stick_tolerance": mc.tolerance}
     mcyc = cycle_features(ds, mc.window, **opts)
