@@ -1,6 +1,6 @@
 """Plots of measured runs: analysis, identification overlay, experimental vs numerical diagrams.
 
-Speeds in rpm, torques in N·m (the rig). Each function takes ``ax=`` (one axes, or a sequence of
+Speeds in rpm, torques in N·m (the rig; ft·lbf with ``--units field``, :mod:`stickslip.display`). Each function takes ``ax=`` (one axes, or a sequence of
 axes for the multi-panel figures) and returns the figure; matplotlib is imported inside.
 """
 
@@ -73,6 +73,7 @@ def plot_analysis(ds, window=None, *, stretches=None, metrics=None, curve=None, 
     )
 
     opts = {"stick_tolerance": stick_tolerance, "cutoff": cutoff}
+    tu, tf = _torque_unit()
     t = ds.time.values
     win = window or (float(t[0]), float(t[-1]))
     if stretches is None:
@@ -96,9 +97,9 @@ def plot_analysis(ds, window=None, *, stretches=None, metrics=None, curve=None, 
     a0.set_ylabel("speed (rpm)")
     if "bit_torque" in ds:
         tw = a0.twinx()
-        tw.plot(t, ds.bit_torque.values, lw=0.4, color="0.35", alpha=0.6, label="torque on bit")
-        tw.set_ylabel("torque on bit (N·m)")
-        tw.set_ylim(0, max(1.0, float(np.nanmax(ds.bit_torque.values))) * 2.6)
+        tw.plot(t, ds.bit_torque.values * tf, lw=0.4, color="0.35", alpha=0.6, label="torque on bit")
+        tw.set_ylabel(f"torque on bit ({tu})")
+        tw.set_ylim(0, max(1.0, float(np.nanmax(ds.bit_torque.values * tf))) * 2.6)
         h2, l2 = tw.get_legend_handles_labels()
     else:
         h2, l2 = [], []
@@ -135,19 +136,19 @@ def plot_analysis(ds, window=None, *, stretches=None, metrics=None, curve=None, 
     # (c) torque-speed curve
     if curve is not None:
         sel = (t >= win[0]) & (t <= win[1])
-        a2.plot(ds.bit_speed.values[sel] * RPM, ds.bit_torque.values[sel], ".", ms=1, color="0.6", alpha=0.5,
+        a2.plot(ds.bit_speed.values[sel] * RPM, ds.bit_torque.values[sel] * tf, ".", ms=1, color="0.6", alpha=0.5,
                 label="samples")
         ok = curve["count"].values > 0
-        a2.errorbar(curve.speed.values[ok] * RPM, curve.torque_mean.values[ok], yerr=curve.torque_std.values[ok],
+        a2.errorbar(curve.speed.values[ok] * RPM, curve.torque_mean.values[ok] * tf, yerr=curve.torque_std.values[ok] * tf,
                     fmt="o-", ms=3, color="C0", lw=1.2, capsize=2, label="slip: binned mean ± std")
         bt = curve.breakaway_torque.values
         if bt.size:
-            a2.plot(np.zeros(bt.size), bt, "v", color="C3", ms=5,
-                    label=f"breakaway torque (median {curve.attrs['breakaway_torque_median']:.2f} N·m)")
-        a2.axhline(curve.attrs["slip_torque_dissipation"], color="C2", ls="--", lw=1,
-                   label=f"dissipation-equivalent slip torque {curve.attrs['slip_torque_dissipation']:.2f} N·m")
+            a2.plot(np.zeros(bt.size), bt * tf, "v", color="C3", ms=5,
+                    label=f"breakaway torque (median {curve.attrs['breakaway_torque_median'] * tf:.2f} {tu})")
+        a2.axhline(curve.attrs["slip_torque_dissipation"] * tf, color="C2", ls="--", lw=1,
+                   label=f"dissipation-equivalent slip torque {curve.attrs['slip_torque_dissipation'] * tf:.2f} {tu}")
         a2.set_xlabel("bit speed (rpm)")
-        a2.set_ylabel("torque on bit (N·m)")
+        a2.set_ylabel(f"torque on bit ({tu})")
         a2.set_title("Torque–speed (friction) curve of the window", fontsize=9)
         a2.legend(loc="lower left", fontsize=7)
         a2.grid(alpha=0.3)
@@ -170,6 +171,7 @@ def plot_identification(result, *, ax=None, cycles=4, title=None):
     import numpy as np
 
     fig, (a0, a1, a2) = _axes(ax, [["A", "A"], ["B", "C"]], (11, 7.5))
+    tu, tf = _torque_unit()
     sim = result.simulation
     mc, sc = result.measured_cycle, result.simulated_cycle
     meas_ds = result.measured_dataset
@@ -222,16 +224,16 @@ def plot_identification(result, *, ax=None, cycles=4, title=None):
     w0, w1 = result.window
     sel = (tm >= w0) & (tm <= w1)
     if "bit_torque" in meas_ds:
-        a2.plot(meas_ds.bit_speed.values[sel] * RPM, meas_ds.bit_torque.values[sel], ".", ms=1, color="0.65",
+        a2.plot(meas_ds.bit_speed.values[sel] * RPM, meas_ds.bit_torque.values[sel] * tf, ".", ms=1, color="0.65",
                 alpha=0.5, label="measured samples")
-    a2.plot(curve.speed.values[ok] * RPM, curve.torque_mean.values[ok], "o-", color="k", ms=3, lw=1.2,
+    a2.plot(curve.speed.values[ok] * RPM, curve.torque_mean.values[ok] * tf, "o-", color="k", ms=3, lw=1.2,
             label="measured slip curve (binned)")
     ts = sim.time.values
     ss = (ts >= result.sim_window[0]) & (ts <= result.sim_window[1])
-    a2.plot(sim.bit_speed.values[ss] * RPM, sim.bit_torque.values[ss], "-", color="C3", lw=1.0,
+    a2.plot(sim.bit_speed.values[ss] * RPM, sim.bit_torque.values[ss] * tf, "-", color="C3", lw=1.0,
             label="fitted model")
     a2.set_xlabel("bit speed (rpm)")
-    a2.set_ylabel("torque on bit (N·m)")
+    a2.set_ylabel(f"torque on bit ({tu})")
     a2.set_title("Torque–speed curve", fontsize=9)
     a2.legend(loc="lower left", fontsize=7)
     a2.grid(alpha=0.3)
@@ -267,11 +269,14 @@ def plot_bifurcation_comparison(exp, num=None, *, comparison=None, ax=None, titl
     else:
         fig = ax[0].figure
     a0, a1 = ax[0], ax[1]
+    from .. import display
+
     xu = exp[key].attrs.get("units", "")
     name = exp[key].attrs.get("long_name", key)
     xscale, xlabel = 1.0, f"{name}, {key} ({xu})"
-    if xu == "rad/s":
-        xscale, xlabel = RPM, f"{name}, {key} (rpm)"
+    if xu == "rad/s" or display.current() != "si":
+        shown, xscale = display.unit_of(xu, small=True)
+        xlabel = f"{name}, {key} ({shown})"
     xe = exp[key].values * xscale
     regimes = exp["regime"].values
     markers = {"stick-slip": "o", "oscillating": "s", "steady": "D", "stuck": "X", "unknown": "x"}
@@ -358,6 +363,13 @@ def _mean_cycles(ax, mcyc, pcyc, label):
     ax.grid(alpha=0.3)
 
 
+def _torque_unit():
+    """(label, factor) of the rig's torques: N·m, or ft·lbf with ``--units field``."""
+    from .. import display
+
+    return display.unit("torque", small=True)
+
+
 def plot_output_fit(result, *, ax=None, cycles=4, title=None):
     """An output-error fit (:func:`stickslip.experiment.oefit.identify_output`), first window: bit
     speed and bit torque over a few cycles with the model re-synchronised at each breakaway, and
@@ -376,8 +388,9 @@ def plot_output_fit(result, *, ax=None, cycles=4, title=None):
     a0.set_title(title or f"Output-error fit, window {t0:g}–{t1:g} s ({len(result.windows)} window(s) jointly, "
                           f"χ²/dof {result.chi2_reduced:.3g})", fontsize=10)
     if "bit_torque" in ds:
-        _resynchronised(a1, ds, sim, mc.breaks, sb, "bit_torque", 1.0, cycles, "model")
-        a1.set_ylabel("torque on bit (N·m)")
+        tu, tf = _torque_unit()
+        _resynchronised(a1, ds, sim, mc.breaks, sb, "bit_torque", tf, cycles, "model")
+        a1.set_ylabel(f"torque on bit ({tu})")
         a1.set_xlabel("time from a breakaway (s)")
     opts = {"stick_tolerance": mc.tolerance}
     mcyc = cycle_features(ds, mc.window, **opts)
