@@ -104,3 +104,49 @@ def test_decaying_stick_slip_is_proven_stuck_within_the_run():
     swept = run_points(cfg, [{}])
     assert swept["status"][0] == "converged" and swept["regime"][0] == "stuck"
     assert stuck_from <= swept["time_to_steady"][0] < 300.0
+
+
+AARSNES_2DOF = REPO / "examples" / "aarsnes_shor_2dof.toml"
+
+
+def linear_drive(path, numerator, duration=300.0):
+    """A linear speed controller N(s)/s on the string, ``numerator`` = (kp, ki) in SI."""
+    return ss.load_config(path).replace({"top_drive.mode": "linear", "top_drive.speed_numerator": list(numerator),
+                                         "top_drive.speed_denominator": [1.0, 0.0], "simulation.duration": duration})
+
+
+@pytest.mark.parametrize("path,gains", [
+    # the reviewer's kind (issue 24 §1.2): a negative proportional gain on the 2-DOF well; the bit
+    # reverses every 3.37 s and each cycle's maximum is 4.8 times the last (to 5e61 rad/s at 300 s)
+    (AARSNES_2DOF, (-3000.0, 1e4)),
+    # irregular stick-slip that breaks into an oscillation growing 35-fold a cycle (to 4e4 rad/s)
+    (REPO / "examples" / "full_scale.toml", (-1000.0, 100.0)),
+])
+def test_growing_oscillation_is_a_runaway_in_runs_and_sweeps(path, gains):
+    """An oscillation growing without bound is ``not converged: runaway`` (regime unknown), not a
+    stick-slip cycle of astronomical maximum, in ``simulate`` and the sweep engine alike."""
+    cfg = linear_drive(path, gains)
+    assert not ss.linear_stability(cfg)["stable"]
+    ds = ss.simulate(cfg)
+    t, w = ds.time.values, ds.bit_speed.values
+    assert np.abs(w[t > 250.0]).max() > 1e3 * np.abs(w[(t > 100.0) & (t < 150.0)]).max()  # it does grow
+    swept = run_points(cfg, [{}])
+    assert ds.attrs["status"] == "not converged: runaway" == swept["status"][0]
+    assert ds.attrs["steady_regime"] == "unknown" == swept["regime"][0]
+    assert np.isnan(ds.attrs["steady_period"]) and np.isnan(swept["period"][0])
+
+
+@pytest.mark.parametrize("path,gains,status", [
+    (AARSNES_2DOF, (1000.0, 1e6), "converged"),  # a stick-slip limit cycle
+    (AARSNES_2DOF, (0.0, 1e5), "not converged"),  # stick-slip, not yet periodic at 300 s
+    (REPO / "examples" / "full_scale.toml", (-500.0, 100.0), "not converged"),  # irregular, bounded
+])
+def test_bounded_stick_slip_is_not_a_runaway(path, gains, status):
+    """The trend test must not catch a bounded stick-slip, periodic or irregular, nor its growth from rest."""
+    cfg = linear_drive(path, gains)
+    ds = ss.simulate(cfg)
+    swept = run_points(cfg, [{}])
+    assert ds.attrs["status"] == status == swept["status"][0]
+    assert ds.attrs["steady_regime"] == "stick-slip" == swept["regime"][0]
+    w = ds.bit_speed.values
+    assert np.abs(w).max() < 5.0 * ds.attrs["steady_bit_speed_mean"]  # bounded: a few times the mean speed

@@ -122,6 +122,7 @@ SIMULTANEOUS = 1e-12  # contacts whose switches lie within this fraction of a st
 NR = NRH + NS + NC  # summary vector: header, final state, final modes of the contacts
 R_MODES = NRH + NS
 RESOLVED = 10.0  # an amplitude below RESOLVED·rtol (of its scale) is the integration's noise
+RUNAWAY = 10.0  # a speed beyond RUNAWAY times its scale, still growing, grows without bound
 NSCAN = 512  # grid of the scan for the fastest steady speed
 
 
@@ -951,7 +952,7 @@ def _near_equilibrium(P, tw, tT, M, y, sc, tau, yeq):
 def _runs_away(sec_t, sec_y, nsec, y, dy, t, sc):
     """True if the bit speed grows without bound: accelerating at 10 × its scale, with no return to
     the section for two cycles or a mean speed per cycle that grew over the last four cycles."""
-    if not (y[SPEED] * dy > 0.0 and abs(y[SPEED]) > 10.0 * sc[SPEED]):
+    if not (y[SPEED] * dy > 0.0 and abs(y[SPEED]) > RUNAWAY * sc[SPEED]):
         return False
     if nsec < 2:
         return True
@@ -969,6 +970,41 @@ def _runs_away(sec_t, sec_y, nsec, y, dy, t, sc):
             return False
         prev = w
     return True
+
+
+@njit(cache=True, error_model="numpy")
+def _grows_geometrically(a0, a1, a2, scale):
+    """True if three successive amplitudes grow without bound: each step larger than the one before
+    (Δa_2/Δa_1 > 1: geometric growth, where the approach to a limit cycle has steps that shrink) and
+    the last beyond RUNAWAY times the speed scale, which no bounded cycle reaches."""
+    d1 = a1 - a0
+    d2 = a2 - a1
+    return d1 > 0.0 and d2 > d1 and a2 > RUNAWAY * scale
+
+
+@njit(cache=True, error_model="numpy")
+def _oscillation_grows(sec_y, sec_aux, nsec, ba, nbreak, t, sc):
+    """True if the oscillation grows without bound (:func:`_grows_geometrically`): the amplitudes
+    (peak − preceding trough) of the last three returns to the section, or those (maximum − minimum)
+    of the last three slip phases while the bit still sticks (its last breakaway within two of their
+    mean periods: the section may then hold the ripples of one slip phase)."""
+    if nsec >= 3:
+        a = np.empty(3)
+        for q in range(3):
+            rr = (nsec - 3 + q) % NB
+            a[q] = sec_y[rr, SPEED] - sec_aux[rr, 1]
+        if np.all(np.isfinite(a)) and _grows_geometrically(a[0], a[1], a[2], sc[SPEED]):
+            return True
+    if nbreak < 4:  # the first breakaway, from rest, ends no slip phase
+        return False
+    cur = (nbreak - 1) % NB
+    if not t - ba[cur, 0] <= ba[cur, 0] - ba[(nbreak - 3) % NB, 0]:
+        return False
+    a = np.empty(3)
+    for q in range(3):
+        rr = (nbreak - 3 + q) % NB
+        a[q] = ba[rr, 3] - ba[rr, 4]
+    return bool(np.all(np.isfinite(a))) and _grows_geometrically(a[0], a[1], a[2], sc[SPEED])
 
 
 @njit(cache=True, error_model="numpy")
@@ -1034,8 +1070,9 @@ def _breakaway_repeats(ba, ba_y, nbreak, sc, sstol, res):
 
 @njit(cache=True, error_model="numpy")
 def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, ba, nbreak, M, y, dy, t, res):
-    """Best estimate when no steady state was recognised: over the last whole stick-slip cycles
-    while the bit still sticks (:func:`_stick_cycles`), else over the last returns to the section.
+    """Best estimate when no steady state was recognised: a runaway if the bit speed grows without
+    bound (:func:`_runs_away`, :func:`_oscillation_grows`), else over the last whole stick-slip
+    cycles while the bit still sticks (:func:`_stick_cycles`), else over the last returns to the section.
 
     With fewer than two returns the run is still in its transient, runs away, or sits at an
     equilibrium: a stable one it has not settled on for long enough is reported steady; an unstable
@@ -1047,6 +1084,9 @@ def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, ba, nb
         if not stable:
             _set_steady(res, y[SPEED], t, RG_UNKNOWN)
             return ST_RUNAWAY
+    if _oscillation_grows(sec_y, sec_aux, nsec, ba, nbreak, t, sc):
+        _set_steady(res, y[SPEED], t, RG_UNKNOWN)
+        return ST_RUNAWAY
     if _stick_cycles(ba, nbreak, t, res):
         return ST_NOT_CONVERGED
     if nsec >= 2:
