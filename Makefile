@@ -1,6 +1,6 @@
 # Two commands set everything up on a fresh machine with Python 3.11 and make:
 #   make demo   create .venv, install, run the built-in example, write out/ (netCDF + PNG figures)
-#   make test   same set-up, then the whole test suite
+#   make test   same set-up, then the whole test suite (two workers: pytest-xdist, one file per unit of work)
 PYTHON ?= python3.11
 VENV := .venv
 PY := $(VENV)/bin/python
@@ -19,7 +19,7 @@ demo: $(STAMP)
 	$(PY) -m stickslip.demo --out out
 
 test: $(STAMP)
-	$(PY) -m pytest -q
+	$(PY) -m pytest -q -n 2 --dist loadgroup
 
 bench: $(STAMP)
 	$(PY) benchmarks/engine.py

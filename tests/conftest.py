@@ -89,3 +89,16 @@ def uniform_well():
     d.pop("contact")
     d["damping"] = {"mud_damping_factor": "0 N*m*s/rad/m"}
     return d
+
+
+# --- the suite on two workers (`make test`: pytest-xdist, ``-n 2 --dist loadgroup``)
+#: files whose tests share a session fixture: one unit of work (the fixture is built once)
+XDIST_GROUPS = {"tests/explore/test_explore_page.py": "explore", "tests/explore/test_explore_browser.py": "explore"}
+
+
+def pytest_collection_modifyitems(config, items):
+    """Under ``--dist loadgroup`` each test file is one unit of work (its module fixtures and the
+    engines it compiles stay in one worker), the files of a group in :data:`XDIST_GROUPS` one unit."""
+    for item in items:
+        path = item.nodeid.split("::")[0]
+        item.add_marker(pytest.mark.xdist_group(XDIST_GROUPS.get(path, path)))
