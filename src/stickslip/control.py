@@ -127,19 +127,28 @@ def linear_stability(config) -> dict:
     return {"stable": bool(stable), "eigenvalues": eig[np.argsort(-eig.real)], "bit_speed": float(yeq[eng.SPEED])}
 
 
-def controller_summary(config) -> dict:
+def controller_summary(config, *, progress=False) -> dict:
     """What ``stickslip controller`` prints: the drive, ζ, the first modes, R there, stability,
-    and the three tunings."""
+    and the three tunings. ``progress``: a line on stderr naming the stage under way, once the
+    work has taken 3 s (None: when stderr is a terminal; :mod:`stickslip.progress`)."""
+    from .progress import Progress
+
     cfg = load_config(config)
-    view = _view(cfg)
-    out = {"mode": cfg.get("top_drive.mode"), "gains": dict(cfg.params.drive.gains), "modes": list(view["modes"])}
-    try:
-        out["impedance"] = float(view["impedance"]())
-    except ConfigError as exc:
-        out["impedance"] = None
-        out["impedance_error"] = str(exc)
-    if out["impedance"] is not None:
-        out["reflection_at_modes"] = list(reflection_coefficient(cfg, view["modes"]).values)
-        out["tunings"] = {m: tune(cfg, m) for m in METHODS} if np.isfinite(view["inertia"]) else {}
-    out["stability"] = linear_stability(cfg)
+    with Progress("controller", total=4, unit="stage", progress=progress) as bar:
+        bar.stage("modes and impedance of the string")
+        view = _view(cfg)
+        out = {"mode": cfg.get("top_drive.mode"), "gains": dict(cfg.params.drive.gains), "modes": list(view["modes"])}
+        try:
+            out["impedance"] = float(view["impedance"]())
+        except ConfigError as exc:
+            out["impedance"] = None
+            out["impedance_error"] = str(exc)
+        if out["impedance"] is not None:
+            bar.update(1, "reflection coefficient")
+            out["reflection_at_modes"] = list(reflection_coefficient(cfg, view["modes"]).values)
+            bar.update(2, "tunings")
+            out["tunings"] = {m: tune(cfg, m) for m in METHODS} if np.isfinite(view["inertia"]) else {}
+        bar.update(3, "linear stability of steady rotation")
+        out["stability"] = linear_stability(cfg)
+        bar.update(4, "done")
     return out

@@ -10,6 +10,7 @@ from ._kernel import layout as L
 from ._kernel.codes import STUCK, decode
 from .config import load_config
 from .errors import ConfigError
+from .progress import PROGRESS_AFTER, shown  # a run shows its progress bar after PROGRESS_AFTER s
 from .system import pack, run_settings
 
 __all__ = ["simulate", "run_settings", "summary_attrs"]
@@ -127,8 +128,8 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
     return tag(ds, "run")
 
 
-#: wall time (s) after which a run shows its progress bar; the poll interval of the worker thread
-PROGRESS_AFTER, POLL = 3.0, 0.1
+#: the poll interval of the worker thread (s)
+POLL = 0.1
 
 
 def _integrate(eng, args, md, duration, progress):
@@ -175,8 +176,7 @@ def _bar(duration, progress):
 
     from tqdm.auto import tqdm
 
-    show = sys.stderr.isatty() if progress is None else bool(progress)
-    return tqdm(total=duration, disable=not show, file=sys.stderr, unit="s", desc="simulate",
+    return tqdm(total=duration, disable=not shown(progress), file=sys.stderr, unit="s", desc="simulate",
                 bar_format="{desc}: {percentage:3.0f}%|{bar}| {n:.0f}/{total:.0f} s simulated [{elapsed}<{remaining}]")
 def run_dataset(model, p, t, data):
     """The run's variables ``data`` (over ``time``, or ``time`` and a model coordinate such as

@@ -125,3 +125,12 @@ def input_config_path(source):
     if not path.exists() and (EXAMPLES / path.name).exists() and not path.parent.parts:
         return EXAMPLES / path.name
     return path
+
+
+def add_progress_flags(p):
+    """``--progress`` / ``--no-progress``, as ``simulate`` has them (default None: on a terminal,
+    for work longer than 3 s; ``STICKSLIP_PROGRESS=1`` forces it: :mod:`stickslip.progress`)."""
+    g = p.add_mutually_exclusive_group()
+    g.add_argument("--progress", dest="progress", action="store_true", default=None,
+                   help="always show a progress line on stderr (default: on a terminal, for work longer than 3 s)")
+    g.add_argument("--no-progress", dest="progress", action="store_false", help="never show a progress line")

@@ -1,14 +1,14 @@
 """``stickslip continuation``: the complete bifurcation diagram in one config key.
 
     stickslip continuation CONFIG --vary KEY --from START --to STOP [-o FILE] [--plot PNG]
-                           [--overlay BIF.nc] [--set KEY=VALUE]
+                           [--overlay BIF.nc] [--set KEY=VALUE] [--[no-]progress]
 
 Prints the located special points (Hopf, fold, grazing, period doubling) and writes the branches.
 """
 
 from __future__ import annotations
 
-from .common import input_config_path, parse_sets
+from .common import add_progress_flags, input_config_path, parse_sets
 
 _EPILOG = ("example: stickslip continuation examples/full_scale.toml --vary top_drive.speed "
            "--from 20rpm --to 250rpm -o cont.nc --plot cont.png")
@@ -27,6 +27,7 @@ def register(sub):
     p.add_argument("--plot", metavar="PNG", help="write the diagram to this image")
     p.add_argument("--overlay", metavar="BIF.nc", help="draw the diagram over this brute-force bifurcation result")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
+    add_progress_flags(p)
     p.set_defaults(func=run)
 
 
@@ -47,7 +48,7 @@ def run(args) -> int:
     changes = parse_sets(args.set)
     if changes:
         cfg = cfg.replace(changes)
-    ds = continuation(cfg, args.vary, args.start, args.stop)
+    ds = continuation(cfg, args.vary, args.start, args.stop, progress=args.progress)
     _report(ds)
     if args.output:
         ds.stickslip.save(args.output)

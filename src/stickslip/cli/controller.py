@@ -1,9 +1,9 @@
-"""``stickslip controller CONFIG [--plot PNG] [--set key=value ...]``: the drive, its tunings, R(f)
+"""``stickslip controller CONFIG [--plot PNG] [--set key=value ...] [--[no-]progress]``: the drive, its tunings, R(f)
 and the linear stability of steady rotation."""
 
 from __future__ import annotations
 
-from .common import input_config_path, parse_sets
+from .common import add_progress_flags, input_config_path, parse_sets
 
 
 def register(sub):
@@ -11,6 +11,7 @@ def register(sub):
     p.add_argument("config", help="model config (TOML)")
     p.add_argument("--plot", metavar="PNG", help="write the reflection coefficient R(f) with the first modes marked")
     p.add_argument("--set", action="append", metavar="KEY=VALUE", default=[], help="override a config value (repeatable)")
+    add_progress_flags(p)
     p.set_defaults(func=run)
 
 
@@ -35,7 +36,7 @@ def run(args) -> int:
     changes = parse_sets(args.set)
     if changes:
         cfg = cfg.replace(changes)
-    s = controller_summary(cfg)
+    s = controller_summary(cfg, progress=args.progress)
     print(f"mode              {s['mode']}" + (f" ({_gains(s['gains'])})" if s["gains"] else ""))
     print("first modes       " + ", ".join(f"{f:.4g} Hz" for f in s["modes"]))
     if s["impedance"] is None:

@@ -9,6 +9,7 @@ continuation range).
 
 from __future__ import annotations
 
+from contextvars import ContextVar
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -22,6 +23,10 @@ NEWTON_TOL = 1e-9
 NOISE_TOL = 1e-8  # Newton step accepted from the third iteration on (the noise of strongly unstable orbits)
 RESIDUAL_TOL = 1e-8  # |F| at an accepted point (scaled): a stagnating Newton off the branch is no point on it
 APPROACH = 1e-4  # step (scaled) within which an end point is located
+
+
+#: who hears of each point a branch accepts (``on_point(branch)``): the progress of a continuation
+ON_POINT = ContextVar("stickslip_on_point", default=None)
 
 
 class NoConvergence(RuntimeError):
@@ -228,9 +233,16 @@ def follow(prob, z0, t0, *, ds=0.02, ds_min=1e-7, ds_max=0.05, max_points=500, b
             br.end = "bound"
             return br
         br.points.append((z, tb, rb, qb))
+        _heard(br)
         if until is not None and until(rb):
             br.end = "until"
             return br
         ds = min(ds * (1.5 if it <= 3 else 1.2 if it <= 6 else 1.0 if it <= 8 else 0.5), ds_max)
     br.end = "max points"
     return br
+
+
+def _heard(br):
+    on_point = ON_POINT.get()
+    if on_point is not None:
+        on_point(br)

@@ -135,14 +135,18 @@ def branches(cfg, key, start, stop):
     return fam, brs
 
 
-def continuation(cfg, key, start, stop):
+def continuation(cfg, key, start, stop, *, progress=False):
     """The complete bifurcation diagram of ``cfg`` in the numeric key ``key`` from ``start`` to
     ``stop`` (SI numbers or strings with units), as one dataset: every branch's points along
     ``point`` (``branch``, ``kind``, ``stable``, the key's value, ``bit_speed_max/min/mean``,
     ``period``, ``stick_fraction``, ``multiplier``) and the located special points along ``special``
     (``special_kind``: "hopf", "fold", "grazing", "period_doubling"; ``special_value``;
-    ``special_branch``)."""
+    ``special_branch``). ``progress``: a line on stderr counting the points, with the branch kind
+    and the key's value, once it has run for 3 s (None: when stderr is a terminal;
+    :mod:`stickslip.progress`)."""
     from ..config import load_config
+    from ..progress import Progress
+    from .arclength import ON_POINT
     from .dataset import to_dataset
 
     cfg = load_config(cfg)
@@ -150,8 +154,28 @@ def continuation(cfg, key, start, stop):
 
     refuse_delay_model(cfg, "continuation")
     a, b, dim = _values(cfg, key, start, stop)
-    fam, brs = branches(cfg, key, a, b)
+    with Progress("continuation", unit="pt", progress=progress) as bar:
+        token = ON_POINT.set(_reporter(bar, key, a, b, dim))
+        try:
+            fam, brs = branches(cfg, key, a, b)
+        finally:
+            ON_POINT.reset(token)
     return to_dataset(fam, brs, dim)
+
+
+def _reporter(bar, key, a, b, dim):
+    """``on_point(branch)`` for :data:`.arclength.ON_POINT`: counts the points on ``bar``, with
+    the branch's kind and the key's value (in display units) at its last point."""
+    from ..sweep.values import display_units
+
+    label, factor = display_units(dim, np.array([a, b]))
+    span = abs(b - a) or max(abs(a), 1.0)  # as problems.Family
+
+    def on_point(br):
+        p = a + br.points[-1][0][-1] * span
+        bar.update(bar.n + 1, f"{br.problem.kind} branch, {key} = {p * factor:.6g} {label}".rstrip())
+
+    return on_point
 
 
 def _values(cfg, key, start, stop):
