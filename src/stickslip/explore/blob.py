@@ -3,7 +3,8 @@
 A series is stored as 16-bit integers over its own range ``[lo, hi]`` (``v = lo + q (hi - lo) /
 65535``: within ``(hi - lo) / 131070`` of the value, far below a pixel), delta-encoded so that the
 smooth signals of a run compress well. Float64 arrays (the ranges, map values) are stored as they
-are. Every part starts at a multiple of 8 bytes, so the page reads it with typed-array views.
+are, a log's tracks (which have gaps) as float32 with their NaNs. Every part starts at a
+multiple of 8 bytes, so the page reads it with typed-array views.
 """
 
 from __future__ import annotations
@@ -50,6 +51,11 @@ class Blob:
         """A float64 array: ``{"f64": offset, "n": size}``."""
         a = np.ascontiguousarray(values, dtype="<f8").ravel()
         return {"f64": self._add(a.tobytes()), "n": int(a.size)}
+
+    def f32(self, values) -> dict:
+        """A float32 array (NaN kept: a log's gaps): ``{"f32": offset, "n": size}``."""
+        a = np.ascontiguousarray(values, dtype="<f4").ravel()
+        return {"f32": self._add(a.tobytes()), "n": int(a.size)}
 
     def q16(self, rows) -> dict:
         """Rows of a 2-D array, quantized and delta-encoded: ``{"q16", "rows", "cols", "lo", "hi"}``."""

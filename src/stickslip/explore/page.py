@@ -3,7 +3,8 @@
 The file makes no request: plotly.js (the copy shipped with the ``plotly`` package) and the data
 are embedded gzip-compressed and base64-encoded, and the page inflates them with the browser's
 own ``DecompressionStream``. Everything the page draws is in :mod:`.panels`; the drawing code is
-``static/explorer.js``.
+``static/explorer.js`` (maps, diagrams, runs, indices) and ``static/explorer_kinds.js`` (torque and
+drag, log analyses, the bit–rock and wave runs' figures).
 """
 
 from __future__ import annotations
@@ -19,6 +20,9 @@ from .units import DEFAULT_SYSTEM, SYSTEMS
 
 __all__ = ["page_html", "plotly_js_gz"]
 
+#: the page's drawing code, in this order (one script)
+_SCRIPTS = ("explorer.js", "explorer_kinds.js")
+
 _CSS = """
 body { font: 14px/1.35 system-ui, sans-serif; margin: 0; color: #222; }
 header { display: flex; gap: 1.2em; align-items: center; padding: 8px 14px; background: #f3f3f3; border-bottom: 1px solid #ddd; }
@@ -31,7 +35,7 @@ header h1 { font-size: 16px; margin: 0; }
 .controls { display: flex; gap: 0.8em; align-items: center; font-size: 12px; padding: 2px 4px; flex-wrap: wrap; }
 .hint { color: #777; }
 .run { display: grid; grid-template-columns: minmax(0, 3fr) minmax(0, 2fr); }
-.run-title { grid-column: 1 / -1; font-size: 13px; padding: 6px 8px 0; }
+.run-title, .run .depth { grid-column: 1 / -1; font-size: 13px; padding: 6px 8px 0; }
 """
 
 
@@ -61,7 +65,9 @@ def page_html(datasets, names, *, overlays=(), live=None, title="stickslip explo
     data = {"panels": panels, "systems": SYSTEMS, "default_units": DEFAULT_SYSTEM, "live": live,
             "columns": columns or min(3, max(1, len(panels)))}
     text = json.dumps(data, allow_nan=False, separators=(",", ":")).replace("</", "<\\/")
-    js = resources.files(__package__).joinpath("static/explorer.js").read_text(encoding="utf-8")
+    static = resources.files(__package__).joinpath("static")
+    js = "\n".join([*(static.joinpath(f).read_text(encoding="utf-8") for f in _SCRIPTS),
+                    'main().catch((e) => { message(`explorer failed to start: ${e}`, true); throw e; });'])
     form = '<form id="live-form" style="display:none"></form>'
     return "\n".join([
         "<!DOCTYPE html>", '<html lang="en"><head><meta charset="utf-8">',

@@ -15,13 +15,17 @@ from .units import unit_table
 __all__ = ["panel", "SUPPORTED", "RUN_VARS"]
 
 #: the kinds the explorer draws
-SUPPORTED = ("map", "bifurcation", "continuation", "run", "sensitivity")
+SUPPORTED = ("map", "bifurcation", "continuation", "run", "sensitivity", "torque and drag", "log analysis", "field log")
 #: run variables the page plots (dataset name in a run / stored-run name in a sweep)
 RUN_VARS = {"time": "run_time", "bit_speed": "run_bit_speed", "top_speed": "run_top_speed",
             "bit_torque": "run_bit_torque", "surface_torque": "run_surface_torque", "twist": "run_twist"}
 _CELL = ("bit_speed_max", "bit_speed_min", "bit_speed_mean", "period", "stick_fraction", "severity")
+#: a bit–rock (rgd) run's further series: WOB, depth of cut, the lifted and stuck phases
+RGD_VARS = ("wob", "depth_of_cut", "lifted", "stuck")
 #: most samples of a run kind drawn (a longer run is decimated evenly)
 RUN_MAX_SAMPLES = 20000
+#: most instants of a wave run's depth–time picture (a longer run is decimated evenly)
+DEPTH_TIME_MAX = 1500
 
 
 def _num(a):
@@ -31,7 +35,7 @@ def _num(a):
 
 
 def _small(ds) -> bool:
-    return ds.attrs.get("model") not in ("drill_string", "multi_section")
+    return ds.attrs.get("model") not in ("drill_string", "multi_section", "rgd")
 
 
 def _axis(ds, key):
@@ -147,7 +151,7 @@ def run_series(ds, blob):
     step = max(1, int(np.ceil(n / RUN_MAX_SAMPLES)))
     d = ds.isel(time=slice(None, None, step))
     series = {"time": d["time"].values}
-    for k in RUN_VARS:
+    for k in (*RUN_VARS, *RGD_VARS):
         if k != "time" and k in d:
             series[k] = d[k].values
     return {k: blob.q16(np.asarray(v, dtype=float)[None, :]) for k, v in series.items()}
@@ -159,7 +163,20 @@ def _run(ds, name, blob):
     p["regime"] = str(ds.attrs.get("steady_regime", ""))
     p["status"] = str(ds.attrs.get("status", ""))
     p["period"] = _num(ds.attrs.get("steady_period", np.nan))
+    p["variant"] = "rgd" if ds.attrs.get("model") == "rgd" else "wave" if "string_speed" in ds else "torsional"
+    if "string_speed" in ds:
+        p["depth_time"] = depth_time(ds, blob)
     return p
+
+
+def depth_time(ds, blob):
+    """A string run's speed along the string (depth × time, decimated to :data:`DEPTH_TIME_MAX` instants)."""
+    n = ds.sizes["time"]
+    step = max(1, int(np.ceil(n / DEPTH_TIME_MAX)))
+    d = ds.isel(time=slice(None, None, step))
+    return {"depth": _num(d["depth"].values), "time": blob.f64(d["time"].values),
+            "speed": blob.q16(d["string_speed"].transpose("depth", "time").values), "step": step,
+            "wave_time": _num(ds.attrs.get("wave_time", np.nan)), "elements": int(ds.attrs.get("elements", d.sizes["depth"]))}
 
 
 def _sensitivity(ds, name):
@@ -196,4 +213,12 @@ def panel(ds, name, blob, overlays=()):
         return _run(ds, name, blob)
     if kind == "sensitivity":
         return _sensitivity(ds, name)
+    if kind == "torque and drag":
+        from .wellpanels import torque_drag_panel
+
+        return torque_drag_panel(ds, name, blob)
+    if kind in ("log analysis", "field log"):
+        from .wellpanels import log_panel
+
+        return log_panel(ds, name, blob)
     raise DataError(name, f"the explorer draws {', '.join(SUPPORTED)} results, not a {kind} result")

@@ -9,6 +9,8 @@ const REGIME_COLORS = {"steady": "#b8e0a8", "stick-slip": "#f4a582", "oscillatin
 const BRANCH_COLORS = {"rest": "#222222", "up": "#1f77b4", "down": "#d62728"};
 const LEVELS = 65535;
 const state = {units: "metric", panels: [], linking: false, buf: null, live: null};
+// the drawing of further result kinds (explorer_kinds.js): controls and CSV by kind
+const EXTRA_CONTROLS = {}, CSV = {};
 
 async function gunzip(b64) {
   const bin = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
@@ -17,6 +19,7 @@ async function gunzip(b64) {
 }
 
 function f64(spec) { return new Float64Array(state.buf, spec.f64, spec.n); }
+function f32(spec) { return Array.from(new Float32Array(state.buf, spec.f32, spec.n), (v) => (isNaN(v) ? null : v)); }
 
 // row k of a 16-bit series (see blob.py): v = lo + q (hi - lo) / 65535, q a running sum mod 2^16
 function q16row(spec, k) {
@@ -123,14 +126,17 @@ function drawRun(p) {
   const run = p.run, box = p.el.querySelector(".run");
   if (!run) return;
   box.style.display = "";
+  if (run.variant === "rgd") return drawRgdRun(p);
   if (run.source === "live" && p.runDrawn === state.units) return updateRun(p);
   const us = U(p, "angular_speed"), ut = U(p, "torque"), d = run.data;
   const tq = p.model === "test_rig" ? "motor torque" : "surface torque";
+  const hov = (name, u) => `${name}: %{y:.4g} ${u[0]}<br>time: %{x:.4g} s<extra></extra>`;
   const ts = [
-    {x: d.time, y: scale(d.bit_speed, us[1]), name: "bit speed", line: {width: 1.2, color: "#1f77b4"}},
-    {x: d.time, y: scale(d.top_speed, us[1]), name: "top speed", line: {width: 1.2, color: "#ff7f0e"}},
-    {x: d.time, y: scale(d.bit_torque, ut[1]), name: "torque on bit", yaxis: "y2", line: {width: 1.2, color: "#2ca02c"}},
-    {x: d.time, y: scale(d.surface_torque, ut[1]), name: tq, yaxis: "y2", line: {width: 1.2, color: "#9467bd"}},
+    {x: d.time, y: scale(d.bit_speed, us[1]), name: "bit speed", line: {width: 1.2, color: "#1f77b4"}, hovertemplate: hov("bit speed", us)},
+    {x: d.time, y: scale(d.top_speed, us[1]), name: "top speed", line: {width: 1.2, color: "#ff7f0e"}, hovertemplate: hov("top speed", us)},
+    {x: d.time, y: scale(d.bit_torque, ut[1]), name: "torque on bit", yaxis: "y2", line: {width: 1.2, color: "#2ca02c"},
+     hovertemplate: hov("torque on bit", ut)},
+    {x: d.time, y: scale(d.surface_torque, ut[1]), name: tq, yaxis: "y2", line: {width: 1.2, color: "#9467bd"}, hovertemplate: hov(tq, ut)},
   ];
   box.querySelector(".run-title").textContent = run.title;
   const lay = {height: 420, margin: {l: 60, r: 10, t: 40, b: 50},
@@ -139,12 +145,14 @@ function drawRun(p) {
                yaxis2: {title: {text: label("torque", ut)}, domain: [0, 0.45]},
                legend: {orientation: "h", x: 0, y: 1.02, yanchor: "bottom", font: {size: 10}}};
   Plotly.react(box.querySelector(".ts"), ts, lay, {displaylogo: false, responsive: true});
-  const ph = [{x: d.twist, y: scale(d.bit_speed, us[1]), name: "bit speed vs twist", mode: "lines", line: {width: 1.2, color: "#d62728"}}];
+  const ph = [{x: d.twist, y: scale(d.bit_speed, us[1]), name: "bit speed vs twist", mode: "lines", line: {width: 1.2, color: "#d62728"},
+               hovertemplate: `bit speed: %{y:.4g} ${us[0]}<br>twist: %{x:.4g} rad<extra></extra>`}];
   Plotly.react(box.querySelector(".phase"), ph,
                {title: {text: "phase portrait", font: {size: 12}}, height: 420, margin: {l: 60, r: 10, t: 40, b: 50},
                 xaxis: {title: {text: "twist φ2 − φ1 (rad)"}}, yaxis: {title: {text: label("bit speed", us)}}},
                {displaylogo: false, responsive: true});
   p.runDrawn = state.units;
+  if (p.depth_time && run.source === undefined) drawDepthTime(p);
 }
 
 // a live run into the figures already made: new data and title only (one update per figure)
@@ -326,7 +334,7 @@ function sensLayout(p) {
 function runPanel(p) {
   const d = {};
   for (const k in p.series) d[k] = q16row(p.series[k], 0);
-  p.run = {data: d, title: `${p.name}: ${p.regime}${p.period ? ", period " + fmt(p.period) + " s" : ""} (${p.status})`};
+  p.run = {data: d, title: `${p.name}: ${p.regime}${p.period ? ", period " + fmt(p.period) + " s" : ""} (${p.status})`, variant: p.variant};
 }
 
 const DRAW = {map: [mapTraces, mapLayout], bifurcation: [bifTraces, bifLayout], continuation: [contTraces, contLayout],
@@ -362,6 +370,7 @@ function controls(p) {
   } else if (p.kind === "bifurcation" && p.branches.length > 1) {
     c.append(select(p.branches, p.branch, (v) => { p.branch = v; }, "clicked branch"));
   }
+  if (EXTRA_CONTROLS[p.kind]) EXTRA_CONTROLS[p.kind](p, c);
   c.append(button("CSV", () => download(`${p.name}.csv`, csv(p), "text/csv")));
   c.append(button("PNG", () => Plotly.downloadImage(p.kind === "run" ? p.el.querySelector(".ts") : p.plot,
                                                    {format: "png", filename: p.name, width: 1100, height: 600})));
@@ -397,6 +406,7 @@ function csvRows(header, rows) {
 }
 
 function csv(p) {
+  if (CSV[p.kind]) return CSV[p.kind](p);
   const us = U(p, "angular_speed");
   if (p.kind === "map" || p.kind === "bifurcation") {
     const axes = p.kind === "map" ? [p.x, p.y] : [p.x], u = axes.map((a) => U(p, a.dim)), rows = [];
@@ -429,10 +439,13 @@ function csv(p) {
   return runCsv(p);
 }
 
+// a run's series (those it has) in the shown units
+const RUN_DIMS = {time: "time", bit_speed: "angular_speed", top_speed: "angular_speed", bit_torque: "torque",
+                  surface_torque: "torque", twist: "angle", wob: "force", depth_of_cut: "depth_of_cut", lifted: "dimensionless",
+                  stuck: "dimensionless"};
 function runCsv(p) {
-  const d = p.run.data, us = U(p, "angular_speed"), ut = U(p, "torque");
-  return csvRows(["time (s)", label("bit_speed", us), label("top_speed", us), label("bit_torque", ut), label("surface_torque", ut), "twist (rad)"],
-    d.time.map((t, i) => [t, d.bit_speed[i] * us[1], d.top_speed[i] * us[1], d.bit_torque[i] * ut[1], d.surface_torque[i] * ut[1], d.twist[i]]));
+  const d = p.run.data, names = Object.keys(RUN_DIMS).filter((k) => d[k]), u = names.map((k) => U(p, RUN_DIMS[k]));
+  return csvRows(names.map((k, j) => label(k, u[j])), d.time.map((_, i) => names.map((k, j) => (d[k][i] === null ? null : d[k][i] * u[j][1]))));
 }
 
 function build(p) {
@@ -446,7 +459,7 @@ function build(p) {
   if (p.kind !== "run") { p.plot = document.createElement("div"); p.plot.className = "plot"; el.append(p.plot); }
   const run = document.createElement("div");
   run.className = "run";
-  run.innerHTML = '<div class="run-title"></div><div class="ts"></div><div class="phase"></div>';
+  run.innerHTML = '<div class="run-title"></div><div class="ts"></div><div class="phase"></div>' + (p.depth_time ? '<div class="depth"></div>' : "");
   if (p.kind !== "run") run.style.display = "none";
   el.append(run);
   return el;
@@ -526,4 +539,4 @@ function liveForm(fields) {
   }
 }
 
-main().catch((e) => { message(`explorer failed to start: ${e}`, true); throw e; });
+
