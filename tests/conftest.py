@@ -73,6 +73,80 @@ def sweeps(tmp_path_factory):
     return out
 
 
+class _ExploreResults:
+    """Small results of the explorer's other kinds, each made on first use and saved once (netCDF):
+    ``run`` (full-scale, 30 s), ``continuation`` (30–34 rpm), ``sensitivity`` (Morris, 4
+    trajectories of 3 runs, 100 s each), ``torque_drag`` (the shipped well, every operation),
+    ``log`` (the analysis of a synthetic two-stand log drilled by the full-scale 2-DOF string),
+    ``rgd`` (the shipped bit–rock config, 20 s) and ``wave`` (the shipped well on the wave solver, 20 s)."""
+
+    def __init__(self, folder):
+        self.folder, self.paths = folder, {}
+
+    def __getitem__(self, name):
+        if name not in self.paths:
+            ds = getattr(self, f"_{name}")()
+            self.paths[name] = ds.stickslip.save(self.folder / f"{name}.nc")
+        return self.paths[name]
+
+    @staticmethod
+    def _run():
+        import stickslip as ss
+
+        return ss.simulate(ss.load_config(EXAMPLES / "full_scale.toml").replace({"simulation.duration": 30.0}))
+
+    @staticmethod
+    def _continuation():
+        import stickslip as ss
+
+        return ss.continuation(ss.load_config(EXAMPLES / "full_scale.toml"), "top_drive.speed", "30 rpm", "34 rpm")
+
+    @staticmethod
+    def _sensitivity():
+        import stickslip as ss
+
+        cfg = ss.load_config(EXAMPLES / "full_scale.toml").replace({"simulation.duration": 100.0})
+        return ss.sensitivity(cfg, {"bit.wob": ("80 kN", "120 kN"), "top_drive.speed": ("60 rpm", "120 rpm")},
+                              output="bit_speed_max", method="morris", n=4, seed=1, progress=False)
+
+    @staticmethod
+    def _torque_drag():
+        import stickslip as ss
+
+        return ss.torque_drag(ss.load_config(EXAMPLES / "aarsnes_shor_well_a.toml"), "all")
+
+    @staticmethod
+    def _log():
+        from stickslip.fieldlog.analyze import analyze_log
+        from stickslip.fieldlog.synthetic import synthetic_log
+
+        log, _ = synthetic_log(EXAMPLES / "full_scale.toml", [(60 * RPM, 100e3), (150 * RPM, 60e3)], drill_time=60.0,
+                               settle=20.0, slips_time=30.0, off_bottom_time=20.0)
+        return analyze_log(log)
+
+    @staticmethod
+    def _rgd():
+        import stickslip as ss
+
+        return ss.simulate(ss.load_config(EXAMPLES / "rgd.toml").replace({"simulation.duration": 20.0}))
+
+    @staticmethod
+    def _wave():
+        import stickslip as ss
+
+        cfg = tomllib.loads((EXAMPLES / "aarsnes_shor_well_a.toml").read_text())
+        cfg["dynamics"] = {"method": "characteristics"}
+        cfg.setdefault("simulation", {})["duration"] = 20.0
+        return ss.simulate(ss.load_config(cfg))
+
+
+@pytest.fixture(scope="session")
+def results(tmp_path_factory):
+    """The explorer's small results of the kinds beside maps and bifurcation diagrams: ``results[name]``
+    is the path of its netCDF file, made on first use (see :class:`_ExploreResults`)."""
+    return _ExploreResults(tmp_path_factory.mktemp("explore_results"))
+
+
 # --- the field-log tests (tests/fieldlog)
 FIELDLOG_WELL = ROOT / "examples" / "aarsnes_shor_well_a.toml"
 

@@ -311,22 +311,25 @@ function contLayout(p) {
 }
 
 // ------------------------------------------------------------------ sensitivity
+// the unit of the output (Morris' μ*, σ, μ carry it; Sobol' indices are fractions of the variance)
+function sensUnit(p) { return p.output_units === "rad/s" ? U(p, "angular_speed") : [p.output_units === "1" ? "" : p.output_units, 1]; }
+const DIMENSIONAL = ["mu_star", "sigma", "mu"];
+
 function sensTraces(p) {
-  const t = [], names = {S1: "first-order S1", ST: "total ST", mu_star: "μ*", sigma: "σ", mu: "μ"};
-  const f = p.output_units === "rad/s" ? U(p, "angular_speed")[1] : 1;
+  const t = [], names = {S1: "first-order S1", ST: "total ST", mu_star: "μ*", sigma: "σ", mu: "μ"}, u = sensUnit(p);
   for (const k in p.indices) {
-    const v = p.indices[k], g = ["mu_star", "sigma", "mu"].includes(k) ? f : 1;
+    const v = p.indices[k], dim = DIMENSIONAL.includes(k), g = dim ? u[1] : 1, unit = dim && u[0] ? " " + u[0] : "";
     t.push({type: "bar", x: p.params, y: scale(v.value, g), name: names[k] || k,
             error_y: v.conf ? {type: "data", array: scale(v.conf, g), visible: true} : undefined,
-            hovertemplate: `%{x}: %{y:~.4g}${v.conf ? " ± %{error_y.array:~.3g}" : ""}<extra>${names[k] || k}</extra>`});
+            hovertemplate: `%{x}: %{y:~.4g}${v.conf ? " ± %{error_y.array:~.3g}" : ""}${unit}<extra>${names[k] || k}</extra>`});
   }
   return t;
 }
 
 function sensLayout(p) {
-  const u = p.output_units === "rad/s" ? U(p, "angular_speed")[0] : "";
-  return {title: {text: `${p.name}: ${p.method} indices of ${p.output}${u ? " (" + u + ")" : ""}`, font: {size: 14}, x: 0.01, xanchor: "left"},
-          barmode: "group", height: 400, margin: {l: 60, r: 10, t: 40, b: 80}, yaxis: {title: {text: "index"}},
+  const u = sensUnit(p), dim = Object.keys(p.indices).some((k) => DIMENSIONAL.includes(k));
+  return {title: {text: `${p.name}: ${p.method} indices of ${p.output}${u[0] ? " (" + u[0] + ")" : ""}`, font: {size: 14}, x: 0.01, xanchor: "left"},
+          barmode: "group", height: 400, margin: {l: 60, r: 10, t: 40, b: 80}, yaxis: {title: {text: dim ? label("index", u) : "index"}},
           legend: {orientation: "h", y: -0.25}};
 }
 
