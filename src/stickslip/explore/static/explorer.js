@@ -288,7 +288,7 @@ function contTraces(p) {
       t.push({x: scale(q.value, ux[1]), y: y, mode: "lines", connectgaps: false, legendgroup: `${kind}${stable}`,
               name: `${kind}, ${stable ? "stable" : "unstable"}`, showlegend: !shown.has(`${kind}${stable}`) && !!shown.add(`${kind}${stable}`),
               line: {color: color, width: stable ? 2.2 : 1.4, dash: stable ? "solid" : "dash"},
-              hovertemplate: `${p.x.name}: %{x:~.4g} ${ux[0]}<br>bit speed: %{y:~.4g} ${us[0]}<extra>branch ${b}</extra>`});
+              hovertemplate: `${p.x.name}: %{x:.4g} ${ux[0]}<br>bit speed: %{y:.4g} ${us[0]}<extra>branch ${b}</extra>`});
     }
   });
   const sym = {hopf: "diamond", fold: "triangle-up", grazing: "star", "period doubling": "square"};
@@ -298,7 +298,7 @@ function contTraces(p) {
     t.push({x: s.map((v) => v.value * ux[1]), y: s.map((v) => (v.bit_speed_max === null ? null : v.bit_speed_max * us[1])),
             mode: "markers+text", text: s.map(() => k), textposition: "top center", name: k,
             marker: {size: 11, symbol: sym[k] || "circle", color: "#d62728", line: {width: 1, color: "#000"}},
-            hovertemplate: `${k} at %{x:~.5g} ${ux[0]}<extra></extra>`});
+            hovertemplate: `${k} at %{x:.5g} ${ux[0]}<extra></extra>`});
   });
   return t;
 }
@@ -321,7 +321,8 @@ function sensTraces(p) {
     const v = p.indices[k], dim = DIMENSIONAL.includes(k), g = dim ? u[1] : 1, unit = dim && u[0] ? " " + u[0] : "";
     t.push({type: "bar", x: p.params, y: scale(v.value, g), name: names[k] || k,
             error_y: v.conf ? {type: "data", array: scale(v.conf, g), visible: true} : undefined,
-            hovertemplate: `%{x}: %{y:~.4g}${v.conf ? " ± %{error_y.array:~.3g}" : ""}${unit}<extra>${names[k] || k}</extra>`});
+            customdata: v.value.map((x, j) => [fmt(x, g), v.conf ? fmt(v.conf[j], g) : ""]),
+            hovertemplate: `%{x}: %{customdata[0]}${v.conf ? " ± %{customdata[1]}" : ""}${unit}<extra>${names[k] || k}</extra>`});
   }
   return t;
 }
