@@ -101,8 +101,8 @@ def test_click_a_cell_shows_its_stored_run(page, drv):
     m = page["map"]
     x, y = cell_position(drv, "map", 2, 1)
     pointer(drv, x, y, click=True)
-    got = js(drv, PANEL + "const ts = p.el.querySelector('.ts'), ph = p.el.querySelector('.phase');"
-                  "return [ts.data.map((t) => [t.x, t.y]), ph.data[0].x, p.run.title];", "map")
+    got = js(drv, PANEL + "const ts = p.el.querySelector('.ts');"  # the phase portrait: its fifth trace
+                  "return [ts.data.slice(0, 4).map((t) => [t.x, t.y]), ts.data[4].x, p.run.title];", "map")
     k = int(np.flatnonzero((m.run_branch.values == "up") & (m.run_index.values == [2, 1]).all(axis=1))[0])
     for (tx, ty), var, f in zip(got[0], ("bit_speed", "top_speed", "bit_torque", "surface_torque"),
                                 (RPM, RPM, 1e-3, 1e-3)):
@@ -196,16 +196,19 @@ def test_live_click_runs_the_engine_within_a_second(server, drv, sweeps):
     drv.get(server)
     B.wait_ready(drv)
     x, y = cell_position(drv, "map", 1, 2)
+    # the page says when the run is drawn (one wait, no WebDriver polling beside the drawing)
+    js(drv, "window.__shown = new Promise((r) => document.addEventListener('stickslip:run-shown', (e) => r(e.detail), {once: true}));")
     t0 = time.perf_counter()
     pointer(drv, x, y, click=True)
-    from selenium.webdriver.support.ui import WebDriverWait
-
-    WebDriverWait(drv, 10, poll_frequency=0.02).until(
-        lambda d: js(d, PANEL + "return p.run && p.run.source === 'live' && p.el.querySelector('.ts').data !== undefined;", "map"))
+    drv.set_script_timeout(30)
+    timing = drv.execute_async_script("window.__shown.then(arguments[arguments.length - 1]);")
     wall = time.perf_counter() - t0  # with the WebDriver's own round trips
+    assert js(drv, PANEL + "return p.run.source === 'live' && p.el.querySelector('.ts').data.length === 5;", "map")
     shown = js(drv, PANEL + "return (p.run.shownAt - p.clickedAt) / 1e3;", "map")  # the page's clock: click to drawn
-    msg = js(drv, "return document.getElementById('message').textContent")
-    assert 0 < shown < 1.0, f"live run shown {shown:.2f} s after the click ({msg}; {wall:.2f} s through WebDriver)"
+    assert shown == pytest.approx(timing["total"] / 1e3, abs=2e-3)
+    parts = ", ".join(f"{k} {timing[k]:.0f} ms" for k in ("engine", "server", "answer", "draw"))
+    print(f"live click: drawn {shown * 1e3:.0f} ms after the click ({parts}; {wall:.2f} s through WebDriver)")
+    assert 0 < shown < 1.0, f"live run shown {shown:.2f} s after the click ({parts}; {wall:.2f} s through WebDriver)"
     title = js(drv, PANEL + "return p.run.title;", "map")
     m = load_dataset(sweeps["map"])
     assert f"{float(m['top_drive.speed'][1]) * RPM:.4g} rpm" in title and "live run" in title

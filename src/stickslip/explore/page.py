@@ -35,7 +35,7 @@ header h1 { font-size: 16px; margin: 0; }
 .controls { display: flex; gap: 0.8em; align-items: center; font-size: 12px; padding: 2px 4px; flex-wrap: wrap; }
 .hint { color: #777; }
 .run { display: grid; grid-template-columns: minmax(0, 3fr) minmax(0, 2fr); }
-.run-title, .run .depth { grid-column: 1 / -1; font-size: 13px; padding: 6px 8px 0; }
+.run-title, .run .depth, .run .wide { grid-column: 1 / -1; font-size: 13px; padding: 6px 8px 0; }
 """
 
 

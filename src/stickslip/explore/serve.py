@@ -5,16 +5,25 @@
 * ``GET /``: the explorer page (as :func:`stickslip.explore.explore` writes it) with a form of the
   keys a user changes most (surface speed, WOB, the drive's gains);
 * ``POST /api/run`` with ``{"changes": {key: value}, "branch": ...}``: one run of the config with
-  those values (SI numbers or unit strings, ``"70 rpm"``), its last window of samples as JSON.
+  those values (SI numbers or unit strings, ``"70 rpm"``), its last window of samples as JSON, with
+  ``elapsed`` (the engine's run, s) and ``server`` (the request's whole time in the server, s).
   A bad value answers 400 with a one-line ``error`` naming the field; the server stays up.
 
 ``serve(source, host="127.0.0.1", port=8050)`` runs it with uvicorn until interrupted.
+
+No click compiles or waits for a thread: before serving, :meth:`Live.warm_up` runs the form's
+point through the whole request path (values parsed, config changed, the engine compiled or
+loaded from numba's cache, the answer encoded; the down branch's stability check too), once in
+the main thread and once in the engine's own worker thread, which lives as long as the server.
+The page draws that first run at once, so that a click only updates the run's one figure.
 """
 
 from __future__ import annotations
 
+import asyncio
 import math
 import time
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -68,6 +77,15 @@ def _value(v):
         return text
 
 
+def _json_list(v):
+    """A float array as a JSON-ready list (NaN and infinities as null)."""
+    v = np.asarray(v, dtype=float)
+    out = v.tolist()
+    if not np.isfinite(v).all():
+        out = [x if math.isfinite(x) else None for x in out]
+    return out
+
+
 class Live:
     """What the server holds: the base config, the page, and how a run is made."""
 
@@ -90,12 +108,24 @@ class Live:
             self.datasets = [simulate(self.cfg)]  # the config's own run, also the engine's warm-up
             self.names = [path.stem or "run"]
             self.window = min(60.0, float(self.cfg.get("simulation.duration")))
-        self.run({}, None)  # compile / load the engine before the first click
+        self.warm = self.warm_up()
+
+    def warm_up(self) -> dict:
+        """Before the first click: one run through the whole request path (the form's values parsed,
+        the config changed, the engine compiled or loaded from numba's cache, the answer encoded),
+        and one of the down branch (its linear-stability check) where the result has one. Returns
+        the first run, which the page draws at once (so that a click only updates the figure)."""
+        values = {f["key"]: f["value"] for f in form_fields(self.cfg)}
+        first = self.run(values, None)
+        if any("branch" in ds.dims and "down" in ds["branch"].values for ds in self.datasets):
+            self.run(values, "down")
+        return first
 
     def page(self) -> str:
         from .page import page_html
 
-        return page_html(self.datasets, self.names, live={"form": form_fields(self.cfg)},
+        warm = {"series": self.warm["series"], "regime": self.warm["regime"]}
+        return page_html(self.datasets, self.names, live={"form": form_fields(self.cfg), "warm": warm},
                          title="stickslip explorer (live)")
 
     def run(self, changes, branch) -> dict:
@@ -114,20 +144,23 @@ class Live:
         elapsed = time.perf_counter() - t0
         series = {"time": r["run_time"]}
         series.update({k[len("run_"):]: r[k] for k in r if k.startswith("run_") and isinstance(r[k], np.ndarray)})
-        return {"series": {k: [None if not math.isfinite(x) else float(x) for x in v] for k, v in series.items()},
+        return {"series": {k: _json_list(v) for k, v in series.items()},
                 "regime": r["run_regime"], "status": r["run_status"], "elapsed": elapsed}
 
 
 def app(source):
     """The Starlette application of a config or result file."""
     from starlette.applications import Starlette
-    from starlette.concurrency import run_in_threadpool
     from starlette.requests import Request
     from starlette.responses import HTMLResponse, JSONResponse, Response
     from starlette.routing import Route
 
     live = Live(source)
     page = live.page()
+    # the engine's own thread, kept for the server's life (a pool's idle threads expire, and a new one
+    # would make a click wait for it); the warm-up's path is run once more in it
+    engine = ThreadPoolExecutor(max_workers=1, thread_name_prefix="stickslip-engine")
+    engine.submit(live.warm_up).result()
 
     async def index(request: Request):
         return HTMLResponse(page)
@@ -139,13 +172,15 @@ def app(source):
             return JSONResponse({"error": "request body: not JSON"}, status_code=400)
         if not isinstance(body, dict):
             return JSONResponse({"error": "request body: expected a JSON object"}, status_code=400)
+        t0 = time.perf_counter()
         try:
-            out = await run_in_threadpool(live.run, body.get("changes") or {}, body.get("branch"))
+            out = await asyncio.get_running_loop().run_in_executor(engine, live.run, body.get("changes") or {}, body.get("branch"))
         except StickSlipError as exc:
             return JSONResponse({"error": f"error: {exc}"}, status_code=400)
         except Exception as exc:  # noqa: BLE001 - the server stays up and says what failed, in one line
             return JSONResponse({"error": f"internal error: {type(exc).__name__}: {str(exc).splitlines()[0][:200]}"},
                                 status_code=500)
+        out["server"] = time.perf_counter() - t0  # the request's time in the server, the engine's run in it
         return JSONResponse(out)
 
     async def no_icon(request: Request):

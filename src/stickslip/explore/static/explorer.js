@@ -99,10 +99,12 @@ async function liveRun(p, idx, branch) {
   const changes = {};
   const ax = [p.x, p.y].slice(0, idx.length);
   ax.forEach((a, i) => { changes[a.key] = String(a.values[idx[i]]); });
-  await requestRun(p, changes, branch, pointText(p, idx));
+  await requestRun(p, changes, branch, pointText(p, idx), p.clickedAt);
 }
 
-async function requestRun(p, changes, branch, what) {
+// one live run: the server's answer (its own engine and handling times in it), then the drawing;
+// the times are kept in p.run.timing and shown, and "stickslip:run-shown" is dispatched once drawn
+async function requestRun(p, changes, branch, what, clickedAt) {
   const t0 = performance.now();
   message(`running ${what} …`);
   let res;
@@ -116,10 +118,14 @@ async function requestRun(p, changes, branch, what) {
   p.run = {data: body.series, title: `${what}${branch ? ", " + branch : ""}: ${body.regime} (live run, engine ${fmt(body.elapsed * 1e3)} ms)`,
            source: "live"};
   drawRun(p);
-  const t2 = performance.now();
+  const t2 = performance.now(), start = clickedAt || t0;
   p.run.shownAt = t2;
-  p.run.timing = {request: t1 - t0, draw: t2 - t1};
-  message(`ran ${what} in ${Math.round(t2 - t0)} ms (answer ${Math.round(t1 - t0)} ms, drawing ${Math.round(t2 - t1)} ms)`);
+  p.run.timing = {total: t2 - start, handler: t0 - start, answer: t1 - t0, server: body.server * 1e3, engine: body.elapsed * 1e3,
+                  transfer: t1 - t0 - body.server * 1e3, draw: t2 - t1};
+  const T = p.run.timing, ms = (v) => `${Math.round(v)} ms`;
+  message(`ran ${what} in ${ms(T.total)}: engine ${ms(T.engine)}, server ${ms(T.server)} in all, ` +
+          `answer received ${ms(T.answer)} after the request, drawing ${ms(T.draw)}`);
+  document.dispatchEvent(new CustomEvent("stickslip:run-shown", {detail: Object.assign({panel: p.name}, T)}));
 }
 
 function drawRun(p) {
@@ -137,33 +143,33 @@ function drawRun(p) {
     {x: d.time, y: scale(d.bit_torque, ut[1]), name: "torque on bit", yaxis: "y2", line: {width: 1.2, color: "#2ca02c"},
      hovertemplate: hov("torque on bit", ut)},
     {x: d.time, y: scale(d.surface_torque, ut[1]), name: tq, yaxis: "y2", line: {width: 1.2, color: "#9467bd"}, hovertemplate: hov(tq, ut)},
+    {x: d.twist, y: scale(d.bit_speed, us[1]), xaxis: "x2", yaxis: "y3", name: "bit speed vs twist", mode: "lines", showlegend: false,
+     line: {width: 1.2, color: "#d62728"}, hovertemplate: `bit speed: %{y:.4g} ${us[0]}<br>twist: %{x:.4g} rad<extra></extra>`},
   ];
   box.querySelector(".run-title").textContent = run.title;
+  // one figure (one redraw): the time series left, the phase portrait right
   const lay = {height: 420, margin: {l: 60, r: 10, t: 40, b: 50},
-               xaxis: {title: {text: "time (s)"}, anchor: "y2"},
+               xaxis: {title: {text: "time (s)"}, anchor: "y2", domain: [0, 0.56]},
                yaxis: {title: {text: label("speed", us)}, domain: [0.55, 1]},
                yaxis2: {title: {text: label("torque", ut)}, domain: [0, 0.45]},
+               xaxis2: {title: {text: "twist φ2 − φ1 (rad)"}, anchor: "y3", domain: [0.66, 1]},
+               yaxis3: {title: {text: label("bit speed", us)}, anchor: "x2", domain: [0, 1]},
+               annotations: [{text: "phase portrait", xref: "x2 domain", yref: "paper", x: 0.5, y: 1.06, showarrow: false, font: {size: 12}}],
                legend: {orientation: "h", x: 0, y: 1.02, yanchor: "bottom", font: {size: 10}}};
   Plotly.react(box.querySelector(".ts"), ts, lay, {displaylogo: false, responsive: true});
-  const ph = [{x: d.twist, y: scale(d.bit_speed, us[1]), name: "bit speed vs twist", mode: "lines", line: {width: 1.2, color: "#d62728"},
-               hovertemplate: `bit speed: %{y:.4g} ${us[0]}<br>twist: %{x:.4g} rad<extra></extra>`}];
-  Plotly.react(box.querySelector(".phase"), ph,
-               {title: {text: "phase portrait", font: {size: 12}}, height: 420, margin: {l: 60, r: 10, t: 40, b: 50},
-                xaxis: {title: {text: "twist φ2 − φ1 (rad)"}}, yaxis: {title: {text: label("bit speed", us)}}},
-               {displaylogo: false, responsive: true});
   p.runDrawn = state.units;
   if (p.depth_time && run.source === undefined) drawDepthTime(p);
 }
 
-// a live run into the figures already made: new data and title only (one update per figure)
+// a live run into the figure already made: new data and title only (one update)
 function updateRun(p) {
   const d = p.run.data, box = p.el.querySelector(".run"), us = U(p, "angular_speed"), ut = U(p, "torque");
-  Plotly.update(box.querySelector(".ts"), {x: [d.time, d.time, d.time, d.time],
-    y: [scale(d.bit_speed, us[1]), scale(d.top_speed, us[1]), scale(d.bit_torque, ut[1]), scale(d.surface_torque, ut[1])]},
-    {"xaxis.autorange": true, "yaxis.autorange": true, "yaxis2.autorange": true}, [0, 1, 2, 3]);
+  Plotly.update(box.querySelector(".ts"), {x: [d.time, d.time, d.time, d.time, d.twist],
+    y: [scale(d.bit_speed, us[1]), scale(d.top_speed, us[1]), scale(d.bit_torque, ut[1]), scale(d.surface_torque, ut[1]),
+        scale(d.bit_speed, us[1])]},
+    {"xaxis.autorange": true, "yaxis.autorange": true, "yaxis2.autorange": true, "xaxis2.autorange": true, "yaxis3.autorange": true},
+    [0, 1, 2, 3, 4]);
   box.querySelector(".run-title").textContent = p.run.title;
-  Plotly.update(box.querySelector(".phase"), {x: [d.twist], y: [scale(d.bit_speed, us[1])]},
-                {"xaxis.autorange": true, "yaxis.autorange": true}, [0]);
 }
 
 // ------------------------------------------------------------------ maps
@@ -463,7 +469,9 @@ function build(p) {
   if (p.kind !== "run") { p.plot = document.createElement("div"); p.plot.className = "plot"; el.append(p.plot); }
   const run = document.createElement("div");
   run.className = "run";
-  run.innerHTML = '<div class="run-title"></div><div class="ts"></div><div class="phase"></div>' + (p.depth_time ? '<div class="depth"></div>' : "");
+  // a bit–rock run's four stacked series and its phase portrait side by side; else one figure of both
+  run.innerHTML = '<div class="run-title"></div>' + (p.variant === "rgd" ? '<div class="ts"></div><div class="phase"></div>' : '<div class="ts wide"></div>') +
+    (p.depth_time ? '<div class="depth"></div>' : "");
   if (p.kind !== "run") run.style.display = "none";
   el.append(run);
   return el;
@@ -472,9 +480,10 @@ function build(p) {
 function wire(p) {
   if (p.kind === "run") { runPanel(p); return drawRun(p); }
   draw(p);
-  if (state.live) {  // live: the run's figures made now, so that a click only updates them
-    p.run = {data: {time: [], bit_speed: [], top_speed: [], bit_torque: [], surface_torque: [], twist: []},
-             title: "click a point to run it"};
+  if (state.live) {  // live: the run's figure drawn now (the server's warm-up run), so that a click only updates it
+    const w = state.live.warm;
+    p.run = {data: w ? w.series : {time: [], bit_speed: [], top_speed: [], bit_torque: [], surface_torque: [], twist: []},
+             title: w ? `the config's own point (the server's warm-up run): ${w.regime}; click a point to run it` : "click a point to run it"};
     drawRun(p);
     p.run = null;
   }
