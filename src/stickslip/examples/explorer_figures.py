@@ -1,11 +1,14 @@
 """The explorer's screenshots in docs/figures/: a map, a clicked run, three controllers side by side.
 
     python examples/explorer_figures.py [--out docs/figures] [--rpm 20:200:19] [--wob 20:200:10]
+    python examples/explorer_figures.py --kinds     # only the panels of the other kinds (seconds)
 
 Computes an RPM x WOB map (up and down) of the shipped full-scale string and the maps of the
 Aarsnes-Shor 2-DOF well under the stiff PI, SoftTorque and Z-Torque drives (stickslip.tune), each
 with up to 60 runs stored, writes them and their explorer pages next to the figures (explorer_*.nc, explorer_*.html) and
-screenshots them in headless Chromium (stickslip.explore.browser).
+screenshots them in headless Chromium (stickslip.explore.browser). With ``--kinds``: the panels of
+a torque-and-drag result, a log analysis, an rgd run and a wave-solver run instead
+(explorer_torque_drag.png, explorer_log.png, explorer_rgd.png, explorer_wave.png).
 """
 
 from __future__ import annotations
@@ -51,14 +54,59 @@ def shoot(drv, page, png, click=None, height=1000, at=None):
     print(f"wrote {png}")
 
 
+def kinds(out):
+    """The torque-and-drag, log-analysis, rgd and wave-run panels: one page, each panel's screenshot."""
+    import math
+    import tomllib
+
+    from stickslip.fieldlog.analyze import analyze_log
+    from stickslip.fieldlog.synthetic import synthetic_log
+
+    rpm = math.pi / 30
+    here = Path(__file__).resolve().parent
+
+    def example(name):
+        return here / name
+
+    well = ss.load_config(example("aarsnes_shor_well_a.toml"))
+    log, _ = synthetic_log(example("full_scale.toml"), [(60 * rpm, 100e3), (150 * rpm, 60e3)], drill_time=120.0)
+    wave = tomllib.loads(example("aarsnes_shor_well_a.toml").read_text())
+    wave["dynamics"] = {"method": "characteristics"}
+    wave.setdefault("simulation", {})["duration"] = 30.0
+    results = {"torque_drag": ss.torque_drag(well, "all"), "log": analyze_log(log),
+               "rgd": ss.simulate(ss.load_config(example("rgd.toml")).replace({"simulation.duration": 30.0})),
+               "wave": ss.simulate(ss.load_config(wave))}
+    names = {"torque_drag": "Aarsnes-Shor well A", "log": "synthetic two-stand log", "rgd": "rgd bit, 30 rpm, 30 m/h",
+             "wave": "well A on the wave solver"}
+    page = out / "explorer_kinds.html"
+    explore(list(results.values()), page, list(names.values()), columns=1)
+    drv = B.browser()
+    try:
+        drv.set_window_size(1400, 1500)  # the tallest panel (the wave run's) whole
+        drv.get(page.resolve().as_uri())
+        B.wait_ready(drv)
+        for key, el in zip(results, drv.find_elements("css selector", "section.panel")):
+            drv.execute_script("arguments[0].scrollIntoView()", el)
+            time.sleep(0.5)
+            el.screenshot(str(out / f"explorer_{key}.png"))
+            print(f"wrote {out / f'explorer_{key}.png'}")
+        errors = B.console_errors(drv)
+        assert not errors, errors
+    finally:
+        drv.quit()
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="docs/figures")
     ap.add_argument("--rpm", default="20:200:19", help="START:STOP:NUM in rpm")
     ap.add_argument("--wob", default="20:200:10", help="START:STOP:NUM in kN")
+    ap.add_argument("--kinds", action="store_true", help="only the torque-and-drag, log, rgd and wave panels")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    if args.kinds:
+        return kinds(out)
     a, b, n = args.rpm.split(":")
     rpm = ("top_drive.speed", f"{a}rpm:{b}rpm:{n}")
     a, b, n = args.wob.split(":")

@@ -53,9 +53,9 @@ function tdLayout(p) {
     `surface torque ${fmt(s.surface_torque[i], um[1])} ${um[0]}`);
   const shapes = p.casing_shoe > 0 ? [{type: "line", xref: "paper", x0: 0, x1: 0.57, yref: "y", y0: p.casing_shoe * ul[1],
                                        y1: p.casing_shoe * ul[1], line: {dash: "dot", color: "#888", width: 1}}] : [];
-  return Object.assign(lay, {title: panelTitle(`${p.name}: torque and drag (${p.subtitle})`), height: 520, shapes: shapes,
-    margin: {l: 60, r: 10, t: 40, b: 110}, legend: {orientation: "h", y: -0.16, font: {size: 10}},
-    annotations: [{text: sum.join("<br>"), xref: "paper", yref: "paper", x: 0, y: -0.3, xanchor: "left", yanchor: "top",
+  return Object.assign(lay, {title: panelTitle(`${p.name}: torque and drag (${p.subtitle})`), height: 580, shapes: shapes,
+    margin: {l: 60, r: 10, t: 40, b: 180}, legend: {orientation: "h", y: -0.17, font: {size: 10}},
+    annotations: [{text: sum.join("<br>"), xref: "paper", yref: "paper", x: 0, y: -0.27, xanchor: "left", yanchor: "top",
                    showarrow: false, font: {size: 10}, align: "left"}]});
 }
 
