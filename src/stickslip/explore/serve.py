@@ -174,7 +174,8 @@ def app(source):
             return JSONResponse({"error": "request body: expected a JSON object"}, status_code=400)
         t0 = time.perf_counter()
         try:
-            out = await asyncio.get_running_loop().run_in_executor(engine, live.run, body.get("changes") or {}, body.get("branch"))
+            loop = asyncio.get_running_loop()
+            out = await loop.run_in_executor(engine, live.run, body.get("changes") or {}, body.get("branch"))
         except StickSlipError as exc:
             return JSONResponse({"error": f"error: {exc}"}, status_code=400)
         except Exception as exc:  # noqa: BLE001 - the server stays up and says what failed, in one line
