@@ -2,7 +2,8 @@
 factors are :mod:`stickslip.display`'s, the one table of display units).
 
 Each entry is ``(label, factor from SI)``. Forces and torques of a laboratory rig (below 1 kN,
-1 kN·m) are shown in N, N·m, lbf, ft·lbf instead of their kilo forms.
+1 kN·m) are shown in N, N·m, lbf, ft·lbf instead of their kilo forms. Lengths (depths) are m or ft,
+a normal force per length N/m or lbf/ft, a depth of cut mm/rev or in/rev (all from :mod:`stickslip.display`).
 """
 
 from __future__ import annotations
@@ -22,7 +23,7 @@ DEFAULT_SYSTEM = "metric"
 #: the explorer's systems in :mod:`stickslip.display` (the one table of display units, by pint);
 #: "SI" is the metric one with speeds in rad/s
 _DISPLAY_SYSTEM = {"SI": "si", "metric": "si", "US": "field"}
-_TOGGLED = ("angular_speed", "force", "torque")
+_TOGGLED = ("angular_speed", "force", "torque", "length", "force_per_length", "depth_of_cut")
 
 
 def _shown(dim, system, small):
@@ -40,7 +41,7 @@ _PRETTY = {"N*m": "N·m", "N*m/rad": "N·m/rad", "N*m*s/rad": "N·m·s/rad", "kg
 def unit_table(small: bool) -> dict:
     """``{dimension: {system: [label, factor]}}`` for every dimension of :data:`stickslip.units.DIMENSIONS`."""
     out = {}
-    for dim, si in DIMENSIONS.items():
+    for dim, si in {**DIMENSIONS, "force_per_length": "N/m", "depth_of_cut": "m"}.items():
         if dim in _TOGGLED:
             out[dim] = {s: list(_shown(dim, s, small)) for s in SYSTEMS}
         else:

@@ -9,6 +9,8 @@ const REGIME_COLORS = {"steady": "#b8e0a8", "stick-slip": "#f4a582", "oscillatin
 const BRANCH_COLORS = {"rest": "#222222", "up": "#1f77b4", "down": "#d62728"};
 const LEVELS = 65535;
 const state = {units: "metric", panels: [], linking: false, buf: null, live: null};
+// the drawing of further result kinds (explorer_kinds.js): controls and CSV by kind
+const EXTRA_CONTROLS = {}, CSV = {};
 
 async function gunzip(b64) {
   const bin = Uint8Array.from(atob(b64), (c) => c.charCodeAt(0));
@@ -17,6 +19,7 @@ async function gunzip(b64) {
 }
 
 function f64(spec) { return new Float64Array(state.buf, spec.f64, spec.n); }
+function f32(spec) { return Array.from(new Float32Array(state.buf, spec.f32, spec.n), (v) => (isNaN(v) ? null : v)); }
 
 // row k of a 16-bit series (see blob.py): v = lo + q (hi - lo) / 65535, q a running sum mod 2^16
 function q16row(spec, k) {
@@ -96,10 +99,12 @@ async function liveRun(p, idx, branch) {
   const changes = {};
   const ax = [p.x, p.y].slice(0, idx.length);
   ax.forEach((a, i) => { changes[a.key] = String(a.values[idx[i]]); });
-  await requestRun(p, changes, branch, pointText(p, idx));
+  await requestRun(p, changes, branch, pointText(p, idx), p.clickedAt);
 }
 
-async function requestRun(p, changes, branch, what) {
+// one live run: the server's answer (its own engine and handling times in it), then the drawing;
+// the times are kept in p.run.timing and shown, and "stickslip:run-shown" is dispatched once drawn
+async function requestRun(p, changes, branch, what, clickedAt) {
   const t0 = performance.now();
   message(`running ${what} …`);
   let res;
@@ -113,49 +118,58 @@ async function requestRun(p, changes, branch, what) {
   p.run = {data: body.series, title: `${what}${branch ? ", " + branch : ""}: ${body.regime} (live run, engine ${fmt(body.elapsed * 1e3)} ms)`,
            source: "live"};
   drawRun(p);
-  const t2 = performance.now();
+  const t2 = performance.now(), start = clickedAt || t0;
   p.run.shownAt = t2;
-  p.run.timing = {request: t1 - t0, draw: t2 - t1};
-  message(`ran ${what} in ${Math.round(t2 - t0)} ms (answer ${Math.round(t1 - t0)} ms, drawing ${Math.round(t2 - t1)} ms)`);
+  p.run.timing = {total: t2 - start, handler: t0 - start, answer: t1 - t0, server: body.server * 1e3, engine: body.elapsed * 1e3,
+                  transfer: t1 - t0 - body.server * 1e3, draw: t2 - t1};
+  const T = p.run.timing, ms = (v) => `${Math.round(v)} ms`;
+  message(`ran ${what} in ${ms(T.total)}: engine ${ms(T.engine)}, server ${ms(T.server)} in all, ` +
+          `answer received ${ms(T.answer)} after the request, drawing ${ms(T.draw)}`);
+  document.dispatchEvent(new CustomEvent("stickslip:run-shown", {detail: Object.assign({panel: p.name}, T)}));
 }
 
 function drawRun(p) {
   const run = p.run, box = p.el.querySelector(".run");
   if (!run) return;
   box.style.display = "";
+  if (run.variant === "rgd") return drawRgdRun(p);
   if (run.source === "live" && p.runDrawn === state.units) return updateRun(p);
   const us = U(p, "angular_speed"), ut = U(p, "torque"), d = run.data;
   const tq = p.model === "test_rig" ? "motor torque" : "surface torque";
+  const hov = (name, u) => `${name}: %{y:.4g} ${u[0]}<br>time: %{x:.4g} s<extra></extra>`;
   const ts = [
-    {x: d.time, y: scale(d.bit_speed, us[1]), name: "bit speed", line: {width: 1.2, color: "#1f77b4"}},
-    {x: d.time, y: scale(d.top_speed, us[1]), name: "top speed", line: {width: 1.2, color: "#ff7f0e"}},
-    {x: d.time, y: scale(d.bit_torque, ut[1]), name: "torque on bit", yaxis: "y2", line: {width: 1.2, color: "#2ca02c"}},
-    {x: d.time, y: scale(d.surface_torque, ut[1]), name: tq, yaxis: "y2", line: {width: 1.2, color: "#9467bd"}},
+    {x: d.time, y: scale(d.bit_speed, us[1]), name: "bit speed", line: {width: 1.2, color: "#1f77b4"}, hovertemplate: hov("bit speed", us)},
+    {x: d.time, y: scale(d.top_speed, us[1]), name: "top speed", line: {width: 1.2, color: "#ff7f0e"}, hovertemplate: hov("top speed", us)},
+    {x: d.time, y: scale(d.bit_torque, ut[1]), name: "torque on bit", yaxis: "y2", line: {width: 1.2, color: "#2ca02c"},
+     hovertemplate: hov("torque on bit", ut)},
+    {x: d.time, y: scale(d.surface_torque, ut[1]), name: tq, yaxis: "y2", line: {width: 1.2, color: "#9467bd"}, hovertemplate: hov(tq, ut)},
+    {x: d.twist, y: scale(d.bit_speed, us[1]), xaxis: "x2", yaxis: "y3", name: "bit speed vs twist", mode: "lines", showlegend: false,
+     line: {width: 1.2, color: "#d62728"}, hovertemplate: `bit speed: %{y:.4g} ${us[0]}<br>twist: %{x:.4g} rad<extra></extra>`},
   ];
   box.querySelector(".run-title").textContent = run.title;
+  // one figure (one redraw): the time series left, the phase portrait right
   const lay = {height: 420, margin: {l: 60, r: 10, t: 40, b: 50},
-               xaxis: {title: {text: "time (s)"}, anchor: "y2"},
+               xaxis: {title: {text: "time (s)"}, anchor: "y2", domain: [0, 0.56]},
                yaxis: {title: {text: label("speed", us)}, domain: [0.55, 1]},
                yaxis2: {title: {text: label("torque", ut)}, domain: [0, 0.45]},
+               xaxis2: {title: {text: "twist φ2 − φ1 (rad)"}, anchor: "y3", domain: [0.66, 1]},
+               yaxis3: {title: {text: label("bit speed", us)}, anchor: "x2", domain: [0, 1]},
+               annotations: [{text: "phase portrait", xref: "x2 domain", yref: "paper", x: 0.5, y: 1.06, showarrow: false, font: {size: 12}}],
                legend: {orientation: "h", x: 0, y: 1.02, yanchor: "bottom", font: {size: 10}}};
   Plotly.react(box.querySelector(".ts"), ts, lay, {displaylogo: false, responsive: true});
-  const ph = [{x: d.twist, y: scale(d.bit_speed, us[1]), name: "bit speed vs twist", mode: "lines", line: {width: 1.2, color: "#d62728"}}];
-  Plotly.react(box.querySelector(".phase"), ph,
-               {title: {text: "phase portrait", font: {size: 12}}, height: 420, margin: {l: 60, r: 10, t: 40, b: 50},
-                xaxis: {title: {text: "twist φ2 − φ1 (rad)"}}, yaxis: {title: {text: label("bit speed", us)}}},
-               {displaylogo: false, responsive: true});
   p.runDrawn = state.units;
+  if (p.depth_time && run.source === undefined) drawDepthTime(p);
 }
 
-// a live run into the figures already made: new data and title only (one update per figure)
+// a live run into the figure already made: new data and title only (one update)
 function updateRun(p) {
   const d = p.run.data, box = p.el.querySelector(".run"), us = U(p, "angular_speed"), ut = U(p, "torque");
-  Plotly.update(box.querySelector(".ts"), {x: [d.time, d.time, d.time, d.time],
-    y: [scale(d.bit_speed, us[1]), scale(d.top_speed, us[1]), scale(d.bit_torque, ut[1]), scale(d.surface_torque, ut[1])]},
-    {"xaxis.autorange": true, "yaxis.autorange": true, "yaxis2.autorange": true}, [0, 1, 2, 3]);
+  Plotly.update(box.querySelector(".ts"), {x: [d.time, d.time, d.time, d.time, d.twist],
+    y: [scale(d.bit_speed, us[1]), scale(d.top_speed, us[1]), scale(d.bit_torque, ut[1]), scale(d.surface_torque, ut[1]),
+        scale(d.bit_speed, us[1])]},
+    {"xaxis.autorange": true, "yaxis.autorange": true, "yaxis2.autorange": true, "xaxis2.autorange": true, "yaxis3.autorange": true},
+    [0, 1, 2, 3, 4]);
   box.querySelector(".run-title").textContent = p.run.title;
-  Plotly.update(box.querySelector(".phase"), {x: [d.twist], y: [scale(d.bit_speed, us[1])]},
-                {"xaxis.autorange": true, "yaxis.autorange": true}, [0]);
 }
 
 // ------------------------------------------------------------------ maps
@@ -280,7 +294,7 @@ function contTraces(p) {
       t.push({x: scale(q.value, ux[1]), y: y, mode: "lines", connectgaps: false, legendgroup: `${kind}${stable}`,
               name: `${kind}, ${stable ? "stable" : "unstable"}`, showlegend: !shown.has(`${kind}${stable}`) && !!shown.add(`${kind}${stable}`),
               line: {color: color, width: stable ? 2.2 : 1.4, dash: stable ? "solid" : "dash"},
-              hovertemplate: `${p.x.name}: %{x:~.4g} ${ux[0]}<br>bit speed: %{y:~.4g} ${us[0]}<extra>branch ${b}</extra>`});
+              hovertemplate: `${p.x.name}: %{x:.4g} ${ux[0]}<br>bit speed: %{y:.4g} ${us[0]}<extra>branch ${b}</extra>`});
     }
   });
   const sym = {hopf: "diamond", fold: "triangle-up", grazing: "star", "period doubling": "square"};
@@ -290,7 +304,7 @@ function contTraces(p) {
     t.push({x: s.map((v) => v.value * ux[1]), y: s.map((v) => (v.bit_speed_max === null ? null : v.bit_speed_max * us[1])),
             mode: "markers+text", text: s.map(() => k), textposition: "top center", name: k,
             marker: {size: 11, symbol: sym[k] || "circle", color: "#d62728", line: {width: 1, color: "#000"}},
-            hovertemplate: `${k} at %{x:~.5g} ${ux[0]}<extra></extra>`});
+            hovertemplate: `${k} at %{x:.5g} ${ux[0]}<extra></extra>`});
   });
   return t;
 }
@@ -303,22 +317,26 @@ function contLayout(p) {
 }
 
 // ------------------------------------------------------------------ sensitivity
+// the unit of the output (Morris' μ*, σ, μ carry it; Sobol' indices are fractions of the variance)
+function sensUnit(p) { return p.output_units === "rad/s" ? U(p, "angular_speed") : [p.output_units === "1" ? "" : p.output_units, 1]; }
+const DIMENSIONAL = ["mu_star", "sigma", "mu"];
+
 function sensTraces(p) {
-  const t = [], names = {S1: "first-order S1", ST: "total ST", mu_star: "μ*", sigma: "σ", mu: "μ"};
-  const f = p.output_units === "rad/s" ? U(p, "angular_speed")[1] : 1;
+  const t = [], names = {S1: "first-order S1", ST: "total ST", mu_star: "μ*", sigma: "σ", mu: "μ"}, u = sensUnit(p);
   for (const k in p.indices) {
-    const v = p.indices[k], g = ["mu_star", "sigma", "mu"].includes(k) ? f : 1;
+    const v = p.indices[k], dim = DIMENSIONAL.includes(k), g = dim ? u[1] : 1, unit = dim && u[0] ? " " + u[0] : "";
     t.push({type: "bar", x: p.params, y: scale(v.value, g), name: names[k] || k,
             error_y: v.conf ? {type: "data", array: scale(v.conf, g), visible: true} : undefined,
-            hovertemplate: `%{x}: %{y:~.4g}${v.conf ? " ± %{error_y.array:~.3g}" : ""}<extra>${names[k] || k}</extra>`});
+            customdata: v.value.map((x, j) => [fmt(x, g), v.conf ? fmt(v.conf[j], g) : ""]),
+            hovertemplate: `%{x}: %{customdata[0]}${v.conf ? " ± %{customdata[1]}" : ""}${unit}<extra>${names[k] || k}</extra>`});
   }
   return t;
 }
 
 function sensLayout(p) {
-  const u = p.output_units === "rad/s" ? U(p, "angular_speed")[0] : "";
-  return {title: {text: `${p.name}: ${p.method} indices of ${p.output}${u ? " (" + u + ")" : ""}`, font: {size: 14}, x: 0.01, xanchor: "left"},
-          barmode: "group", height: 400, margin: {l: 60, r: 10, t: 40, b: 80}, yaxis: {title: {text: "index"}},
+  const u = sensUnit(p), dim = Object.keys(p.indices).some((k) => DIMENSIONAL.includes(k));
+  return {title: {text: `${p.name}: ${p.method} indices of ${p.output}${u[0] ? " (" + u[0] + ")" : ""}`, font: {size: 14}, x: 0.01, xanchor: "left"},
+          barmode: "group", height: 400, margin: {l: 60, r: 10, t: 40, b: 80}, yaxis: {title: {text: dim ? label("index", u) : "index"}},
           legend: {orientation: "h", y: -0.25}};
 }
 
@@ -326,7 +344,7 @@ function sensLayout(p) {
 function runPanel(p) {
   const d = {};
   for (const k in p.series) d[k] = q16row(p.series[k], 0);
-  p.run = {data: d, title: `${p.name}: ${p.regime}${p.period ? ", period " + fmt(p.period) + " s" : ""} (${p.status})`};
+  p.run = {data: d, title: `${p.name}: ${p.regime}${p.period ? ", period " + fmt(p.period) + " s" : ""} (${p.status})`, variant: p.variant};
 }
 
 const DRAW = {map: [mapTraces, mapLayout], bifurcation: [bifTraces, bifLayout], continuation: [contTraces, contLayout],
@@ -362,6 +380,7 @@ function controls(p) {
   } else if (p.kind === "bifurcation" && p.branches.length > 1) {
     c.append(select(p.branches, p.branch, (v) => { p.branch = v; }, "clicked branch"));
   }
+  if (EXTRA_CONTROLS[p.kind]) EXTRA_CONTROLS[p.kind](p, c);
   c.append(button("CSV", () => download(`${p.name}.csv`, csv(p), "text/csv")));
   c.append(button("PNG", () => Plotly.downloadImage(p.kind === "run" ? p.el.querySelector(".ts") : p.plot,
                                                    {format: "png", filename: p.name, width: 1100, height: 600})));
@@ -397,6 +416,7 @@ function csvRows(header, rows) {
 }
 
 function csv(p) {
+  if (CSV[p.kind]) return CSV[p.kind](p);
   const us = U(p, "angular_speed");
   if (p.kind === "map" || p.kind === "bifurcation") {
     const axes = p.kind === "map" ? [p.x, p.y] : [p.x], u = axes.map((a) => U(p, a.dim)), rows = [];
@@ -429,10 +449,13 @@ function csv(p) {
   return runCsv(p);
 }
 
+// a run's series (those it has) in the shown units
+const RUN_DIMS = {time: "time", bit_speed: "angular_speed", top_speed: "angular_speed", bit_torque: "torque",
+                  surface_torque: "torque", twist: "angle", wob: "force", depth_of_cut: "depth_of_cut", lifted: "dimensionless",
+                  stuck: "dimensionless"};
 function runCsv(p) {
-  const d = p.run.data, us = U(p, "angular_speed"), ut = U(p, "torque");
-  return csvRows(["time (s)", label("bit_speed", us), label("top_speed", us), label("bit_torque", ut), label("surface_torque", ut), "twist (rad)"],
-    d.time.map((t, i) => [t, d.bit_speed[i] * us[1], d.top_speed[i] * us[1], d.bit_torque[i] * ut[1], d.surface_torque[i] * ut[1], d.twist[i]]));
+  const d = p.run.data, names = Object.keys(RUN_DIMS).filter((k) => d[k]), u = names.map((k) => U(p, RUN_DIMS[k]));
+  return csvRows(names.map((k, j) => label(k, u[j])), d.time.map((_, i) => names.map((k, j) => (d[k][i] === null ? null : d[k][i] * u[j][1]))));
 }
 
 function build(p) {
@@ -446,7 +469,9 @@ function build(p) {
   if (p.kind !== "run") { p.plot = document.createElement("div"); p.plot.className = "plot"; el.append(p.plot); }
   const run = document.createElement("div");
   run.className = "run";
-  run.innerHTML = '<div class="run-title"></div><div class="ts"></div><div class="phase"></div>';
+  // a bit–rock run's four stacked series and its phase portrait side by side; else one figure of both
+  run.innerHTML = '<div class="run-title"></div>' + (p.variant === "rgd" ? '<div class="ts"></div><div class="phase"></div>' : '<div class="ts wide"></div>') +
+    (p.depth_time ? '<div class="depth"></div>' : "");
   if (p.kind !== "run") run.style.display = "none";
   el.append(run);
   return el;
@@ -455,9 +480,10 @@ function build(p) {
 function wire(p) {
   if (p.kind === "run") { runPanel(p); return drawRun(p); }
   draw(p);
-  if (state.live) {  // live: the run's figures made now, so that a click only updates them
-    p.run = {data: {time: [], bit_speed: [], top_speed: [], bit_torque: [], surface_torque: [], twist: []},
-             title: "click a point to run it"};
+  if (state.live) {  // live: the run's figure drawn now (the server's warm-up run), so that a click only updates it
+    const w = state.live.warm;
+    p.run = {data: w ? w.series : {time: [], bit_speed: [], top_speed: [], bit_torque: [], surface_torque: [], twist: []},
+             title: w ? `the config's own point (the server's warm-up run): ${w.regime}; click a point to run it` : "click a point to run it"};
     drawRun(p);
     p.run = null;
   }
@@ -526,4 +552,4 @@ function liveForm(fields) {
   }
 }
 
-main().catch((e) => { message(`explorer failed to start: ${e}`, true); throw e; });
+
