@@ -33,7 +33,9 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import stickslip
-from stickslip.params import Coulomb, DrillString, Pavone, TestRig
+from stickslip.models.drill_string import DrillString
+from stickslip.models.test_rig import TestRig
+from stickslip.params import Coulomb, Pavone
 
 
 @dataclass

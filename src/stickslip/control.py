@@ -1,7 +1,7 @@
 """Top-drive controllers: tuning, reflection coefficient, linear stability of steady rotation.
 
 The physics is in :mod:`stickslip.models.top_drive`; this module analyses a config's drive. A model
-supports it by defining, in its module, ``top_drive_view(config) -> dict`` with ``block``
+supports it by declaring ``Model.top_drive_view``: ``top_drive_view(config) -> dict`` with ``block``
 (its packed top-drive parameter block), ``inertia`` and ``damping`` (the top's J and C, SI),
 ``impedance`` (a callable giving ζ of the top pipe section, N·m·s/rad, or raising a one-line
 ConfigError) and ``modes`` (the string's first torsional frequencies with the top held, Hz).
@@ -13,9 +13,6 @@ impedance ``C(s)`` (``ts = −C(s) Ω_top`` for perturbations); for a PI drive `
 """
 
 from __future__ import annotations
-
-import sys
-from types import ModuleType
 
 import numpy as np
 import xarray as xr
@@ -31,11 +28,10 @@ METHODS = ("stiff", "soft_torque", "z_torque")
 
 
 def _view(cfg):
-    kernel = model_of(cfg).kernel  # the model's module, or its kernel(record) function
-    module = kernel if isinstance(kernel, ModuleType) else sys.modules[kernel.__module__]
-    if not hasattr(module, "top_drive_view"):
+    view = model_of(cfg).top_drive_view
+    if view is None:
         raise ConfigError("model", f"model '{cfg.model}' has no top drive to analyse")
-    return module.top_drive_view(cfg)
+    return view(cfg)
 
 
 def tune(config, method: str = "soft_torque") -> dict:

@@ -1,6 +1,7 @@
 """Linear torsional modes of a string: :func:`natural_frequencies`.
 
-For the lumped 2-DOF drill string the closed forms; for the multi-section string the eigenvalues of
+Each model declares its own (``Model.natural_frequencies``): the lumped 2-DOF drill string its
+closed forms (:mod:`stickslip.models.drill_string`); the multi-section string the eigenvalues of
 its lumped-mass finite-element chain (``K v = ω² M v``, M diagonal, so the symmetric tridiagonal
 ``M^-½ K M^-½``). Undamped: damping shifts the modes of a drill string by far less than the
 discretisation does. Rigid-body (zero-frequency) modes are left out.
@@ -47,22 +48,6 @@ def chain_frequencies(k, J, *, top="fixed", bit="free", n=3, top_spring=0.0):
     return np.sqrt(lam[:n]) / (2.0 * math.pi)
 
 
-def _two_dof(p, top, bit, n):
-    J1, J2, k = float(p.bit_inertia), float(p.top_inertia), float(p.stiffness)
-    ki = float(p.ki) if top == "drive" else 0.0  # only the PI drive ties the top to the ground
-    if top == "fixed":
-        w2 = [] if bit == "fixed" else [k / J1]
-    elif bit == "fixed":
-        w2 = [(k + ki) / J2]
-    elif ki > 0:  # J1 J2 ω⁴ − (k J1 + k J2 + ki J1) ω² + k ki = 0
-        b = k * (J1 + J2) + ki * J1
-        disc = math.sqrt(b * b - 4.0 * J1 * J2 * k * ki)
-        w2 = [(b - disc) / (2 * J1 * J2), (b + disc) / (2 * J1 * J2)]
-    else:
-        w2 = [k * (1.0 / J1 + 1.0 / J2)]
-    return np.sqrt(np.array(w2[:n])) / (2.0 * math.pi)
-
-
 def _resolve_top(p, top):
     if top != "drive":
         return top
@@ -107,16 +92,6 @@ def wave_frequencies(tau, Z, *, top_inertia=0.0, bit_inertia=0.0, top="fixed", b
     return np.array(roots) / (2.0 * math.pi)
 
 
-def _wave_modes(p, top, bit, n):
-    """The wave solver's modes: cell by cell (each cell crossed in Δt; ``wave_frequencies``)."""
-    Z = np.ravel(p.impedance)
-    tau = np.full(Z.size, float(p.time_step))
-    spring = float(p.ki) if top == "drive" else 0.0
-    Jt = float(p.top_inertia) if top != "fixed" else 0.0
-    return wave_frequencies(tau, Z, top_inertia=Jt, bit_inertia=float(p.bit_inertia), top="fixed" if top == "fixed" else "free",
-                            bit=bit, n=n, top_spring=spring)
-
-
 def natural_frequencies(config, n=3, top="fixed", bit="free", motion="torsional"):
     """The lowest ``n`` natural frequencies (Hz) of a config's string, ascending (numpy array).
 
@@ -142,18 +117,11 @@ def natural_frequencies(config, n=3, top="fixed", bit="free", motion="torsional"
         raise ConfigError("bit", f"must be one of {', '.join(BITS)}, got {bit!r}")
     if not (isinstance(n, (int, np.integer)) and n >= 1):
         raise ConfigError("n", f"must be a whole number of at least 1, got {n!r}")
+    modes = cfg.spec.natural_frequencies  # the model's own (Model.natural_frequencies)
+    if modes is None:
+        raise ConfigError("model", f"natural frequencies are defined for drill_string and multi_section, not {cfg.model!r}")
     p = cfg.params
     top = _resolve_top(p, top)
-    if cfg.model == "drill_string":
-        if top != "fixed" and not np.isfinite(p.top_inertia):
-            raise ConfigError("top_drive.inertia", f"missing required value (top = {top!r})")
-        return _two_dof(p, top, bit, n)
-    if cfg.model != "multi_section":
-        raise ConfigError("model", f"natural frequencies are defined for drill_string and multi_section, not {cfg.model!r}")
     if top != "fixed" and not np.all(np.isfinite(p.top_inertia)):
         raise ConfigError("top_drive.inertia", f"missing required value (top = {top!r})")
-    if getattr(p, "method", "lumped") == "characteristics":
-        return _wave_modes(p, top, bit, n)
-    spring = float(p.ki) if top == "drive" else 0.0
-    return chain_frequencies(np.ravel(p.stiffness), np.ravel(p.node_inertia), top="free" if top == "drive" else top,
-                             bit=bit, n=n, top_spring=spring)
+    return modes(p, top, bit, n)

@@ -20,11 +20,9 @@ import numpy as np
 from .errors import ConfigError
 
 __all__ = [
-    "check", "first_bad",
+    "check", "first_bad", "positive", "check_friction",
     "polar_moment", "shear_modulus", "Tube", "Coulomb", "Pavone", "Table", "DrillString", "TestRig",
 ]
-
-TOP_MODES = ("torque", "speed", "pi", "soft_torque", "z_torque", "linear")
 
 
 def polar_moment(outer_diameter: float, inner_diameter: float) -> float:
@@ -56,11 +54,16 @@ def check(field, ok, problem):
     raise ConfigError(field, problem() if callable(problem) else problem, where=~ok if ok.ndim else None)
 
 
-def _positive(field, value, allow_zero=False):
+def positive(field, value, allow_zero=False):
+    """Raise ``ConfigError(field, ...)`` unless ``value`` (a scalar or an array over points) is finite
+    and positive (non-negative with ``allow_zero``)."""
     v = np.asarray(value, dtype=float)
     with np.errstate(invalid="ignore"):
         ok = np.isfinite(v) & ((v >= 0.0) if allow_zero else (v > 0.0))
     check(field, ok, lambda: f"must be {'non-negative' if allow_zero else 'positive'}, got {first_bad(v, ok):g}")
+
+
+_positive = positive
 
 
 @dataclass(frozen=True)
@@ -106,6 +109,8 @@ class Coulomb:
     static_torque: float
     dynamic_torque: float
 
+    law = "coulomb"
+
     def __post_init__(self):
         _positive("friction.static_torque", self.static_torque)
         _positive("friction.dynamic_torque", self.dynamic_torque, allow_zero=True)
@@ -131,6 +136,8 @@ class Pavone:
     static_coefficient: float
     dynamic_coefficient: float
     decay: float
+
+    law = "pavone"
 
     def __post_init__(self):
         _positive("bit.wob", self.wob, allow_zero=True)
@@ -160,6 +167,8 @@ class Table:
     torques: tuple
     static_torque: float
 
+    law = "table"
+
     def __post_init__(self):
         w, T = np.asarray(self.speeds, float), np.asarray(self.torques, float)
         if w.ndim != 1 or w.size < 2 or w.size != T.size:
@@ -177,7 +186,7 @@ class Table:
 
 
 def _kernel_torque(friction, speed):
-    from .system import sliding_torque
+    from ._kernel.friction import sliding_torque
 
     return sliding_torque(friction, speed)
 
@@ -189,116 +198,18 @@ def check_poisson(nu):
     check("drill_pipe.poisson_ratio", ok, lambda: f"must lie in (-1, 0.5), got {first_bad(nu, ok):g}")
 
 
-def _check_friction(friction):
+def check_friction(friction):
+    """Raise ``ConfigError("friction.law", ...)`` unless ``friction`` is a friction-law record."""
     if not isinstance(friction, (Coulomb, Pavone, Table)):
         raise ConfigError("friction.law", f"unknown friction object {friction!r}")
 
 
-@dataclass(frozen=True)
-class DrillString:
-    """Lumped 2-DOF torsional drill string (paper eq. 1), SI.
+def __getattr__(name):
+    """The models' records, where each model keeps its own (``DrillString`` in
+    :mod:`stickslip.models.drill_string`, ``TestRig`` in :mod:`stickslip.models.test_rig`)."""
+    where = {"DrillString": "drill_string", "TestRig": "test_rig"}.get(name)
+    if where is None:
+        raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    import importlib
 
-    bit_inertia J1 (kg·m²), top_inertia J2 (kg·m²), stiffness k (N·m/rad), bit_damping C1,
-    string_damping Cs, top_damping C2 (N·m·s/rad); top_mode "torque" | "speed" | "pi" | "soft_torque" |
-    "z_torque" | "linear" (the controller itself: ``drive``, see stickslip.models.top_drive);
-    surface_torque (N·m), surface_speed (rad/s), kp (N·m·s/rad), ki (N·m/rad); friction law;
-    stiffness_ratio K_DP/K_BHA (NaN unless built from geometry).
-    """
-
-    bit_inertia: float
-    top_inertia: float
-    stiffness: float
-    friction: object
-    bit_damping: float = 0.0
-    string_damping: float = 0.0
-    top_damping: float = 0.0
-    top_mode: str = "speed"
-    surface_torque: float = 0.0
-    surface_speed: float = 0.0
-    kp: float = 0.0
-    ki: float = 0.0
-    stiffness_ratio: float = math.nan
-    drive: object = None  # the packed top drive (stickslip.models.top_drive.TopDrive), from a config
-
-    model = "drill_string"
-
-    def __post_init__(self):
-        _positive("bit_inertia", self.bit_inertia)
-        _positive("stiffness", self.stiffness)
-        for field, name in (("damping.bit", "bit_damping"), ("damping.string", "string_damping"),
-                            ("damping.top", "top_damping")):
-            _positive(field, getattr(self, name), allow_zero=True)
-        if self.top_mode not in TOP_MODES:
-            raise ConfigError("top_drive.mode", f"must be one of {', '.join(TOP_MODES)}, got {self.top_mode!r}")
-        if self.top_mode != "speed" or not np.all(np.isnan(self.top_inertia)):
-            _positive("top_drive.inertia", self.top_inertia)  # given in speed mode too: still physical
-        if self.top_mode == "pi":
-            kp, ki = np.asarray(self.kp, dtype=float), np.asarray(self.ki, dtype=float)
-            ok = np.isfinite(kp) & (kp >= 0)
-            check("top_drive.kp", ok, lambda: f"PI mode needs kp >= 0, got {first_bad(kp, ok):g}")
-            ok = np.isfinite(ki) & (ki > 0)
-            check("top_drive.ki", ok, lambda: f"PI mode needs ki > 0, got {first_bad(ki, ok):g}")
-        _check_friction(self.friction)
-
-    @classmethod
-    def from_geometry(cls, pipe: Tube, bha: Tube, *, youngs_modulus: float, poisson_ratio: float,
-                      mud_damping_factor: float = 0.0, structural_damping_ratio: float = 0.0, **kw):
-        """Build from drill-pipe and BHA geometry (paper eq. 2–5) and material (E in Pa, ν).
-
-        ``mud_damping_factor`` Dr (N·s/rad, per metre of pipe) gives ``C1 = Dr L_DP``;
-        ``structural_damping_ratio`` ξ gives ``Cs = 2ξ√(k J1)``. Other keywords go to the constructor.
-        """
-        _positive("drill_pipe.youngs_modulus", youngs_modulus)
-        check_poisson(poisson_ratio)
-        G = shear_modulus(youngs_modulus, poisson_ratio)
-        k = pipe.torsional_stiffness(G)
-        k_bha = bha.torsional_stiffness(G)
-        J1 = bha.rotary_inertia
-        kw.setdefault("bit_damping", mud_damping_factor * pipe.length)
-        kw.setdefault("string_damping", 2.0 * structural_damping_ratio * np.sqrt(k * J1))
-        kw.setdefault("stiffness", k)
-        kw.setdefault("bit_inertia", J1)
-        return cls(stiffness_ratio=k / k_bha, **kw)
-
-
-@dataclass(frozen=True)
-class TestRig:
-    """Laboratory rig (paper eq. 8–9): rotor on a low-stiffness string driven by a DC motor, SI.
-
-    bit_inertia: rotor 1 (kg·m²); top_inertia: motor Jm (kg·m²); stiffness (N·m/rad);
-    string_damping (N·m·s/rad); bit_damping: rotor bearings (N·m·s/rad); top_damping: motor Cm
-    (N·m·s/rad); resistance R (Ω); inductance L (H); voltage_constant ke (V·s/rad);
-    torque_constant kT (N·m/A); friction_torque Tf (N·m, a constant load as in eq. 8); voltage V (V).
-    """
-
-    bit_inertia: float
-    top_inertia: float
-    stiffness: float
-    friction: object
-    resistance: float
-    inductance: float
-    voltage_constant: float
-    torque_constant: float
-    voltage: float
-    friction_torque: float = 0.0
-    string_damping: float = 0.0
-    bit_damping: float = 0.0
-    top_damping: float = 0.0
-    stiffness_ratio: float = math.nan
-    #: a measured normal force driving the brake friction (models.normal_force.NormalForce), or None
-    normal_force: object = None
-
-    model = "test_rig"
-    __test__ = False  # not a pytest class
-
-    def __post_init__(self):
-        for field, name in (("rotor.inertia", "bit_inertia"), ("motor.inertia", "top_inertia"),
-                            ("string.stiffness", "stiffness"), ("motor.resistance", "resistance"),
-                            ("motor.inductance", "inductance"), ("motor.voltage_constant", "voltage_constant"),
-                            ("motor.torque_constant", "torque_constant")):
-            _positive(field, getattr(self, name))
-        for field, name in (("string.damping", "string_damping"), ("rotor.damping", "bit_damping"),
-                            ("motor.damping", "top_damping"), ("motor.friction_torque", "friction_torque")):
-            _positive(field, getattr(self, name), allow_zero=True)
-        _check_friction(self.friction)
-
+    return getattr(importlib.import_module(f"stickslip.models.{where}"), name)

@@ -201,12 +201,11 @@ def run_dataset(model, p, t, data):
 
 
 def _driven(cfg, p, normal_force):
-    """The rig record with a normal-force series attached (reference: the config's bit.wob)."""
-    import dataclasses
-
+    """The record with a normal-force series attached (reference: the config's bit.wob), by the
+    model's ``with_normal_force``."""
     from .models.normal_force import as_normal_force
 
-    if not hasattr(p, "normal_force"):
+    drive = cfg.spec.with_normal_force
+    if drive is None:
         raise ConfigError("normal_force", f"model '{cfg.model}' takes no normal-force series (only test_rig does)")
-    nf = as_normal_force(normal_force).with_reference(cfg.get("bit.wob"))
-    return dataclasses.replace(p, normal_force=nf)
+    return drive(p, as_normal_force(normal_force).with_reference(cfg.get("bit.wob")))

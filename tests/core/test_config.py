@@ -6,7 +6,8 @@ import pytest
 
 import stickslip as ss
 from stickslip.cli import main
-from stickslip.params import DrillString, Pavone, Tube
+from stickslip.models.drill_string import DrillString
+from stickslip.params import Pavone, Tube
 
 
 def test_table1_geometry(full_scale_path):

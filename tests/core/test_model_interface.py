@@ -20,13 +20,9 @@ from numba import njit
 
 import stickslip as ss
 from conftest import ROOT, coulomb_cycle
-from stickslip._kernel.codes import FRICTION, STUCK
-from stickslip._kernel.friction import NF, dynamic_torque, pack_friction
-from stickslip._kernel.friction import static_torque as _static
-from stickslip.config import COMMON
-from stickslip.models import register
-from stickslip.models.base import Model, Variable
-from stickslip.params import _positive
+from stickslip.models.api import COMMON, FRICTION, NF, STUCK, Model, Variable, dynamic_torque, pack_friction, register
+from stickslip.models.api import positive as _positive
+from stickslip.models.api import static_torque as _static
 
 # ---- the kernel (contract: stickslip.models.base)
 PHI, X, W = 0, 1, 2
@@ -175,6 +171,16 @@ def test_no_engine_file_knows_the_model():
     src = ROOT / "src" / "stickslip"
     for path in Path(src).rglob("*.py"):
         assert "pendulum" not in path.read_text().lower(), path
+
+
+def test_the_model_needs_no_private_import():
+    """This model imports from the public ``stickslip.models.api`` alone (and runs through ``stickslip``)."""
+    import ast
+
+    tree = ast.parse(Path(__file__).read_text())
+    used = {n.module for n in ast.walk(tree) if isinstance(n, ast.ImportFrom) and (n.module or "").startswith("stickslip")}
+    used |= {a.name for n in ast.walk(tree) if isinstance(n, ast.Import) for a in n.names if a.name.startswith("stickslip")}
+    assert used == {"stickslip", "stickslip.models.api"}, used
 
 
 @pytest.mark.parametrize("rpm", [10.0, 60.0, 150.0])

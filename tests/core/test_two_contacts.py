@@ -27,12 +27,9 @@ from scipy.integrate import solve_ivp
 
 import stickslip as ss
 from conftest import ROOT
-from stickslip._kernel import layout as L
-from stickslip._kernel.codes import AUTO, FRICTION, STUCK
-from stickslip.config import COMMON
-from stickslip.models import register
-from stickslip.models.base import Model, Variable
-from stickslip.params import Coulomb, _positive
+from stickslip._kernel import layout as L  # the engine's own entry points, driven by two tests below
+from stickslip.models.api import AUTO, COMMON, FRICTION, STUCK, Coulomb, Model, Variable, register
+from stickslip.models.api import positive as _positive
 
 # ---- the kernel (contract: stickslip.models.base)
 X1, X2, V1, V2 = 0, 1, 2, 3

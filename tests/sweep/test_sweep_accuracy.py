@@ -18,7 +18,7 @@ from reference import last_cycle, reference_run
 from scipy.optimize import brentq
 
 import stickslip
-from stickslip.params import DrillString
+from stickslip.models.drill_string import DrillString
 from stickslip.sweep.bifurcation import bifurcation
 from stickslip.sweep.runner import run_points
 

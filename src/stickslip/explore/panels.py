@@ -31,7 +31,10 @@ def _num(a):
 
 
 def _small(ds) -> bool:
-    return ds.attrs.get("model") not in ("drill_string", "multi_section")
+    """A laboratory-sized model: torques in N·m (``Model.torque_scale``), not kN·m."""
+    from ..plotting.runs import torque_unit
+
+    return torque_unit(ds)[0] == 1.0
 
 
 def _axis(ds, key):

@@ -114,12 +114,10 @@ Models whose state count depends on the config
 -----------------------------------------------
 ``NS`` is a compile-time constant of the engine. A model whose state count follows from its
 parameters (e.g. the number of elements of a discretised string) declares ``kernel`` as a
-callable ``kernel(record) -> module`` instead of a module: it returns a small kernel module for the
-record's size that defines the constants (``NS``, ``NOUT``, ``CYCLIC``, ``CONTACT_KIND``, ``CONTACT_VAR``) and binds
-the model's compiled functions, which read the size from ``P`` at run time. Such a module has no
-source file: it carries its identity in ``__kernel_source__`` (the text the engine's cache key is
-hashed from; it must change whenever the functions or the constants change). One engine is compiled
-(and cached by numba) per distinct size. :meth:`Model.engine_for` picks it for a record.
+callable ``kernel(record) -> module`` instead of a module: it returns the variant of its module for
+the record's size, compiled from the same source with ``NS`` (and what follows from it) replaced —
+``specialise`` below; the multi-section string compiles one per element count. One engine is
+compiled (and cached by numba) per distinct size. :meth:`Model.engine_for` picks it for a record.
 
 Variants compiled from one source
 ---------------------------------
@@ -192,6 +190,30 @@ class Model:
         ``coords(record) -> {dim: (values, units, long_name)}``: coordinates of the extra dimensions
         of dataset variables (e.g. ``depth`` along a string). A variable returned by ``variables``
         with shape (n, m) has dimensions ``("time", dim)`` for the one ``dim`` of length m.
+
+    Optional capabilities (each analysis asks the model for what it needs; none names a model):
+
+    speed_key : str
+        The config key of the drive's set point swept by critical-speed searches
+        (``sensitivity`` output ``critical_rpm``), e.g. ``"top_drive.speed"``; ``""``: none.
+    variant_keys : tuple of str
+        The choice keys that select the model's variant (``("top_drive.mode", "friction.law")``),
+        named in messages that depend on them (a swept key that changes nothing).
+    natural_frequencies : callable or None
+        ``natural_frequencies(record, top, bit, n) -> ndarray`` (Hz, ascending): the string's lowest
+        ``n`` linear torsional modes, ``top`` ``"fixed"``/``"free"``/``"drive"`` (already resolved
+        from the drive's mode), ``bit`` ``"free"``/``"fixed"`` (:func:`stickslip.natural_frequencies`).
+    top_drive_view : callable or None
+        ``top_drive_view(config) -> dict``: the model's top drive as :mod:`stickslip.control`
+        analyses it (its packed block, inertia, damping, impedance and held-top modes).
+    with_normal_force : callable or None
+        ``with_normal_force(record, series) -> record``: the record driven by a measured normal
+        force (``simulate(..., normal_force=...)``, :mod:`stickslip.models.normal_force`).
+    torque_scale : (float, str)
+        The factor and unit label torques are plotted in (``(1e-3, "kN·m")`` for a drill string).
+    plot_labels : dict
+        Plot labels of dataset variables that differ from the drill string's
+        (``{"surface_torque": "motor torque kT·i"}``).
     """
 
     name: str
@@ -208,6 +230,13 @@ class Model:
     defaults: dict = field(default_factory=dict)
     lists: tuple = ()
     coords: Callable = lambda record: {}
+    speed_key: str = ""
+    variant_keys: tuple = ("friction.law",)
+    natural_frequencies: Callable | None = None
+    top_drive_view: Callable | None = None
+    with_normal_force: Callable | None = None
+    torque_scale: tuple = (1.0, "N·m")
+    plot_labels: dict = field(default_factory=dict)
 
     @property
     def engine(self):

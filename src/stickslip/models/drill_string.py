@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -29,7 +30,7 @@ from .._kernel.friction import NF, contact_torque, curvature_bound, dynamic_torq
 from .._kernel.friction import static_torque as _static
 from ..config import COMMON, TUBE, _derived, _either, _tube, _tube_partial
 from ..errors import ConfigError
-from ..params import DrillString, _positive, check_poisson, shear_modulus
+from ..params import Tube, _positive, check, check_friction, check_poisson, first_bad, shear_modulus
 from . import register
 from . import top_drive as td
 from .._kernel.build import specialise
@@ -224,6 +225,73 @@ def slip_curvature(P, tw, tT, M, ye, sc):
 
 
 # ------------------------------------------------------------------ declaration
+@dataclass(frozen=True)
+class DrillString:
+    """Lumped 2-DOF torsional drill string (paper eq. 1), SI.
+
+    bit_inertia J1 (kg·m²), top_inertia J2 (kg·m²), stiffness k (N·m/rad), bit_damping C1,
+    string_damping Cs, top_damping C2 (N·m·s/rad); top_mode "torque" | "speed" | "pi" | "soft_torque" |
+    "z_torque" | "linear" (the controller itself: ``drive``, see stickslip.models.top_drive);
+    surface_torque (N·m), surface_speed (rad/s), kp (N·m·s/rad), ki (N·m/rad); friction law;
+    stiffness_ratio K_DP/K_BHA (NaN unless built from geometry).
+    """
+
+    bit_inertia: float
+    top_inertia: float
+    stiffness: float
+    friction: object
+    bit_damping: float = 0.0
+    string_damping: float = 0.0
+    top_damping: float = 0.0
+    top_mode: str = "speed"
+    surface_torque: float = 0.0
+    surface_speed: float = 0.0
+    kp: float = 0.0
+    ki: float = 0.0
+    stiffness_ratio: float = math.nan
+    drive: object = None  # the packed top drive (stickslip.models.top_drive.TopDrive), from a config
+
+    model = "drill_string"
+
+    def __post_init__(self):
+        _positive("bit_inertia", self.bit_inertia)
+        _positive("stiffness", self.stiffness)
+        for field, name in (("damping.bit", "bit_damping"), ("damping.string", "string_damping"),
+                            ("damping.top", "top_damping")):
+            _positive(field, getattr(self, name), allow_zero=True)
+        if self.top_mode not in TOP_MODES:
+            raise ConfigError("top_drive.mode", f"must be one of {', '.join(TOP_MODES)}, got {self.top_mode!r}")
+        if self.top_mode != "speed" or not np.all(np.isnan(self.top_inertia)):
+            _positive("top_drive.inertia", self.top_inertia)  # given in speed mode too: still physical
+        if self.top_mode == "pi":
+            kp, ki = np.asarray(self.kp, dtype=float), np.asarray(self.ki, dtype=float)
+            ok = np.isfinite(kp) & (kp >= 0)
+            check("top_drive.kp", ok, lambda: f"PI mode needs kp >= 0, got {first_bad(kp, ok):g}")
+            ok = np.isfinite(ki) & (ki > 0)
+            check("top_drive.ki", ok, lambda: f"PI mode needs ki > 0, got {first_bad(ki, ok):g}")
+        check_friction(self.friction)
+
+    @classmethod
+    def from_geometry(cls, pipe: Tube, bha: Tube, *, youngs_modulus: float, poisson_ratio: float,
+                      mud_damping_factor: float = 0.0, structural_damping_ratio: float = 0.0, **kw):
+        """Build from drill-pipe and BHA geometry (paper eq. 2–5) and material (E in Pa, ν).
+
+        ``mud_damping_factor`` Dr (N·s/rad, per metre of pipe) gives ``C1 = Dr L_DP``;
+        ``structural_damping_ratio`` ξ gives ``Cs = 2ξ√(k J1)``. Other keywords go to the constructor.
+        """
+        _positive("drill_pipe.youngs_modulus", youngs_modulus)
+        check_poisson(poisson_ratio)
+        G = shear_modulus(youngs_modulus, poisson_ratio)
+        k = pipe.torsional_stiffness(G)
+        k_bha = bha.torsional_stiffness(G)
+        J1 = bha.rotary_inertia
+        kw.setdefault("bit_damping", mud_damping_factor * pipe.length)
+        kw.setdefault("string_damping", 2.0 * structural_damping_ratio * np.sqrt(k * J1))
+        kw.setdefault("stiffness", k)
+        kw.setdefault("bit_inertia", J1)
+        return cls(stiffness_ratio=k / k_bha, **kw)
+
+
 SCHEMA = {
     "drill_pipe": {**TUBE, "youngs_modulus": "pressure", "poisson_ratio": "dimensionless"},
     "bha": dict(TUBE),
@@ -388,6 +456,34 @@ def attrs(p) -> dict:
     return out
 
 
+def top_drive_view(cfg) -> dict:
+    """The top drive as :mod:`stickslip.control` analyses it (see there). The 2-DOF string has one
+    torsional mode with the top held, ``f1 = √(k/J1)/2π``; ζ is that of its drill pipe
+    (:func:`impedance`)."""
+    p = cfg.params
+    P, _, _ = pack(p, 1)
+    return {"block": P[0, TD0:TD0 + td.NTD], "inertia": float(p.top_inertia), "damping": float(p.top_damping),
+            "impedance": lambda: float(impedance(cfg)),
+            "modes": (float(np.sqrt(p.stiffness / p.bit_inertia)) / (2.0 * math.pi),)}
+
+
+def natural_frequencies(p, top, bit, n):
+    """The 2-DOF string's modes in closed form (Hz; :func:`stickslip.natural_frequencies`)."""
+    J1, J2, k = float(p.bit_inertia), float(p.top_inertia), float(p.stiffness)
+    ki = float(p.ki) if top == "drive" else 0.0  # only the PI drive ties the top to the ground
+    if top == "fixed":
+        w2 = [] if bit == "fixed" else [k / J1]
+    elif bit == "fixed":
+        w2 = [(k + ki) / J2]
+    elif ki > 0:  # J1 J2 ω⁴ − (k J1 + k J2 + ki J1) ω² + k ki = 0
+        b = k * (J1 + J2) + ki * J1
+        disc = math.sqrt(b * b - 4.0 * J1 * J2 * k * ki)
+        w2 = [(b - disc) / (2 * J1 * J2), (b + disc) / (2 * J1 * J2)]
+    else:
+        w2 = [k * (1.0 / J1 + 1.0 / J2)]
+    return np.sqrt(np.array(w2[:n])) / (2.0 * math.pi)
+
+
 MODEL = register(Model(
     name="drill_string", kernel=kernel, schema=SCHEMA, build=build, pack=pack,
     states=(Variable("bit_angle", "rad", "bit angle φ1"), Variable("twist", "rad", "twist φ2 − φ1"),
@@ -400,15 +496,6 @@ MODEL = register(Model(
              Variable("surface_torque", "N*m", "driving torque at the top")),
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs,
     choices={"top_drive.mode": tuple(TOP_MODES)}, defaults={"top_drive.mode": "speed"},
+    speed_key="top_drive.speed", variant_keys=("top_drive.mode", "friction.law"),
+    natural_frequencies=natural_frequencies, top_drive_view=top_drive_view, torque_scale=(1e-3, "kN·m"),
 ))
-
-
-def top_drive_view(cfg) -> dict:
-    """The top drive as :mod:`stickslip.control` analyses it (see there). The 2-DOF string has one
-    torsional mode with the top held, ``f1 = √(k/J1)/2π``; ζ is that of its drill pipe
-    (:func:`impedance`)."""
-    p = cfg.params
-    P, _, _ = pack(p, 1)
-    return {"block": P[0, TD0:TD0 + td.NTD], "inertia": float(p.top_inertia), "damping": float(p.top_damping),
-            "impedance": lambda: float(impedance(cfg)),
-            "modes": (float(np.sqrt(p.stiffness / p.bit_inertia)) / (2.0 * math.pi),)}

@@ -415,22 +415,6 @@ def attrs(p) -> dict:
     return out
 
 
-MODEL = register(Model(
-    name="multi_section", kernel=kernel, schema=SCHEMA, build=build, pack=pack,
-    states=(Variable("bit_angle", "rad", "bit angle"), Variable("twist", "rad", "element twists x_e (top down)"),
-            Variable("speed", "rad/s", "node speeds ω_0 (top) … ω_N (bit)"),
-            Variable("speed_error_integral", "rad", "∫(Ω_ref − ω_0) dt (PI mode; top-drive state 1)"),
-            *(Variable(f"controller_state_{i + 2}", "1", f"top-drive controller state {i + 2} (SI)")
-              for i in range(td.NZ - 1)),
-            Variable("motor_torque", "N*m", "motor torque (rate-limited drive)")),
-    outputs=(Variable("bit_torque", "N*m", "friction torque on the bit"),
-             Variable("surface_torque", "N*m", "driving torque at the top")),
-    variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs, coords=coords,
-    choices={"top_drive.mode": tuple(TOP_MODES), "dynamics.method": ("lumped", "characteristics")},
-    defaults={"top_drive.mode": "speed", "dynamics.method": "lumped"}, lists=("section", "component"),
-))
-
-
 def top_drive_view(cfg) -> dict:
     """The top drive as :mod:`stickslip.control` analyses it (see there): the string's first three
     torsional modes with the top held (bit free, undamped lumped chain), and ζ = J√(Gρ) of the top
@@ -444,4 +428,46 @@ def top_drive_view(cfg) -> dict:
             "impedance": lambda: float(np.ravel(p.impedance)[0]), "modes": tuple(float(f) for f in modes)}
 
 
-__all__ = ["MODEL", "kernel", "offsets", "pack", "top_drive_view"]
+def natural_frequencies(p, top, bit, n):
+    """The string's modes (Hz; :func:`stickslip.natural_frequencies`): its lumped-mass chain, or with
+    ``dynamics.method = "characteristics"`` the wave solver's sections."""
+    from ..modes import chain_frequencies
+
+    if getattr(p, "method", "lumped") == "characteristics":
+        return _wave_modes(p, top, bit, n)
+    spring = float(p.ki) if top == "drive" else 0.0
+    return chain_frequencies(np.ravel(p.stiffness), np.ravel(p.node_inertia), top="free" if top == "drive" else top,
+                             bit=bit, n=n, top_spring=spring)
+
+
+def _wave_modes(p, top, bit, n):
+    """The wave solver's modes: cell by cell (each cell crossed in Δt; ``wave_frequencies``)."""
+    from ..modes import wave_frequencies
+
+    Z = np.ravel(p.impedance)
+    tau = np.full(Z.size, float(p.time_step))
+    spring = float(p.ki) if top == "drive" else 0.0
+    Jt = float(p.top_inertia) if top != "fixed" else 0.0
+    return wave_frequencies(tau, Z, top_inertia=Jt, bit_inertia=float(p.bit_inertia), top="fixed" if top == "fixed" else "free",
+                            bit=bit, n=n, top_spring=spring)
+
+
+MODEL = register(Model(
+    name="multi_section", kernel=kernel, schema=SCHEMA, build=build, pack=pack,
+    states=(Variable("bit_angle", "rad", "bit angle"), Variable("twist", "rad", "element twists x_e (top down)"),
+            Variable("speed", "rad/s", "node speeds ω_0 (top) … ω_N (bit)"),
+            Variable("speed_error_integral", "rad", "∫(Ω_ref − ω_0) dt (PI mode; top-drive state 1)"),
+            *(Variable(f"controller_state_{i + 2}", "1", f"top-drive controller state {i + 2} (SI)")
+              for i in range(td.NZ - 1)),
+            Variable("motor_torque", "N*m", "motor torque (rate-limited drive)")),
+    outputs=(Variable("bit_torque", "N*m", "friction torque on the bit"),
+             Variable("surface_torque", "N*m", "driving torque at the top")),
+    variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs, coords=coords,
+    choices={"top_drive.mode": tuple(TOP_MODES), "dynamics.method": ("lumped", "characteristics")},
+    defaults={"top_drive.mode": "speed", "dynamics.method": "lumped"}, lists=("section", "component"),
+    speed_key="top_drive.speed", variant_keys=("top_drive.mode", "friction.law"),
+    natural_frequencies=natural_frequencies, top_drive_view=top_drive_view, torque_scale=(1e-3, "kN·m"),
+))
+
+
+__all__ = ["MODEL", "kernel", "offsets", "pack", "natural_frequencies", "top_drive_view"]

@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 import sys
+from dataclasses import dataclass
 
 import numpy as np
 from numba import njit
@@ -28,7 +29,7 @@ from .._kernel.codes import FRICTION, STUCK
 from .._kernel.friction import NF, contact_torque, dynamic_torque, pack_friction
 from .._kernel.friction import static_torque as _static
 from ..config import COMMON
-from ..params import TestRig
+from ..params import _positive, check_friction
 from .._kernel.build import specialise
 from . import register
 from .base import Model, Variable
@@ -204,6 +205,48 @@ def dynamic_states(P, idx):
 
 
 # ------------------------------------------------------------------ declaration
+@dataclass(frozen=True)
+class TestRig:
+    """Laboratory rig (paper eq. 8–9): rotor on a low-stiffness string driven by a DC motor, SI.
+
+    bit_inertia: rotor 1 (kg·m²); top_inertia: motor Jm (kg·m²); stiffness (N·m/rad);
+    string_damping (N·m·s/rad); bit_damping: rotor bearings (N·m·s/rad); top_damping: motor Cm
+    (N·m·s/rad); resistance R (Ω); inductance L (H); voltage_constant ke (V·s/rad);
+    torque_constant kT (N·m/A); friction_torque Tf (N·m, a constant load as in eq. 8); voltage V (V).
+    """
+
+    bit_inertia: float
+    top_inertia: float
+    stiffness: float
+    friction: object
+    resistance: float
+    inductance: float
+    voltage_constant: float
+    torque_constant: float
+    voltage: float
+    friction_torque: float = 0.0
+    string_damping: float = 0.0
+    bit_damping: float = 0.0
+    top_damping: float = 0.0
+    stiffness_ratio: float = math.nan
+    #: a measured normal force driving the brake friction (models.normal_force.NormalForce), or None
+    normal_force: object = None
+
+    model = "test_rig"
+    __test__ = False  # not a pytest class
+
+    def __post_init__(self):
+        for field, name in (("rotor.inertia", "bit_inertia"), ("motor.inertia", "top_inertia"),
+                            ("string.stiffness", "stiffness"), ("motor.resistance", "resistance"),
+                            ("motor.inductance", "inductance"), ("motor.voltage_constant", "voltage_constant"),
+                            ("motor.torque_constant", "torque_constant")):
+            _positive(field, getattr(self, name))
+        for field, name in (("string.damping", "string_damping"), ("rotor.damping", "bit_damping"),
+                            ("motor.damping", "top_damping"), ("motor.friction_torque", "friction_torque")):
+            _positive(field, getattr(self, name), allow_zero=True)
+        check_friction(self.friction)
+
+
 SCHEMA = {
     "rotor": {"inertia": "inertia", "damping": "rotational_damping"},
     "string": {"stiffness": "stiffness", "damping": "rotational_damping"},
@@ -280,6 +323,13 @@ def attrs(p) -> dict:
                                                           "string_damping", "top_damping")}
 
 
+def with_normal_force(p, series):
+    """The record with its brake driven by a measured normal-force series (``DRIVEN = 1``)."""
+    import dataclasses
+
+    return dataclasses.replace(p, normal_force=series)
+
+
 MODEL = register(Model(
     name="test_rig", kernel=kernel, schema=SCHEMA, build=build, pack=pack,
     states=(Variable("rotor_angle", "rad", "rotor angle φ1"), Variable("twist", "rad", "twist φ2 − φ1"),
@@ -288,4 +338,6 @@ MODEL = register(Model(
     outputs=(Variable("bit_torque", "N*m", "brake torque on the rotor"),
              Variable("surface_torque", "N*m", "motor torque kT·i")),
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs,
+    speed_key="motor.voltage", with_normal_force=with_normal_force,
+    plot_labels={"surface_torque": "motor torque kT·i"},
 ))

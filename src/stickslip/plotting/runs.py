@@ -10,12 +10,30 @@ from pathlib import Path
 
 from ..units import RPM_PER_RAD_S as RPM
 
-__all__ = ["plot_timeseries", "plot_phase", "plot_friction", "plot_run", "torque_unit"]
+__all__ = ["plot_timeseries", "plot_phase", "plot_friction", "plot_run", "torque_unit", "plot_label"]
+
+
+def _declared(ds):
+    """The model declaration a dataset was made by (``attrs["model"]``), or None."""
+    from .. import models
+
+    try:
+        return models.get(ds.attrs.get("model"))
+    except KeyError:
+        return None
 
 
 def torque_unit(ds):
-    """(scale, label) for torques: kN·m for a drill string, N·m for the rig."""
-    return (1e-3, "kN·m") if ds.attrs.get("model") in ("drill_string", "multi_section") else (1.0, "N·m")
+    """(scale, label) for torques, as the model declares them (``Model.torque_scale``): kN·m for a
+    drill string, N·m for the rig."""
+    model = _declared(ds)
+    return tuple(model.torque_scale) if model is not None else (1.0, "N·m")
+
+
+def plot_label(ds, name, default):
+    """A variable's plot label: the model's own (``Model.plot_labels``), else ``default``."""
+    model = _declared(ds)
+    return model.plot_labels.get(name, default) if model is not None else default
 
 
 def _title(ds, what):
@@ -53,7 +71,7 @@ def plot_timeseries(ds, *, ax=None, window=None):
     ax[0].set_title(_title(ds, "Time series"))
     ax[1].plot(t, d.bit_torque * s, lw=1.0, label="torque on bit")
     if "surface_torque" in d:
-        ax[1].plot(t, d.surface_torque * s, lw=1.0, label="surface torque" if ds.attrs.get("model") in ("drill_string", "multi_section") else "motor torque kT·i")
+        ax[1].plot(t, d.surface_torque * s, lw=1.0, label=plot_label(ds, "surface_torque", "surface torque"))
     ax[1].set_ylabel(f"torque ({unit})")
     ax[1].set_xlabel("time (s)")
     ax[1].legend(loc="upper right", fontsize=8)

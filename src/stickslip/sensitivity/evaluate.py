@@ -29,13 +29,16 @@ RPM_RANGE_FACTORS = (0.2, 3.0)
 
 
 def critical_key(cfg) -> str:
-    """The config key swept for ``critical_rpm``: top-drive speed, or motor voltage for the rig."""
-    if cfg.model == "test_rig":
-        return "motor.voltage"
-    if cfg.get("top_drive.mode") == "torque":
+    """The config key swept for ``critical_rpm``: the model's drive set point (``Model.speed_key``:
+    top-drive speed, or motor voltage for the rig)."""
+    key = cfg.spec.speed_key
+    if not key:
+        raise ConfigError("output", f"critical_rpm needs a model with a drive speed to sweep; model '{cfg.model}' "
+                                    "declares none")
+    if key == "top_drive.speed" and cfg.get("top_drive.mode") == "torque":
         raise ConfigError("output", "critical_rpm needs top_drive.mode = 'speed' or 'pi' (an imposed top speed); "
                                     "this config drives the top with a torque")
-    return "top_drive.speed"
+    return key
 
 
 def output_units(cfg, output: str) -> str:

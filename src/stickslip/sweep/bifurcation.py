@@ -68,9 +68,7 @@ def _check_effect(cfg, key, values):
     except ConfigError:
         return  # invalid ends are reported per point
     if np.array_equal(P[0], P[1]) and np.array_equal(G[0], G[1]):
-        mode = cfg.get("top_drive.mode") if cfg.model == "drill_string" else None
-        law = cfg.get("friction.law")
-        ctx = f"top_drive.mode = '{mode}', friction.law = '{law}'" if mode else f"friction.law = '{law}'"
+        ctx = ", ".join(f"{k} = '{cfg.get(k)}'" for k in cfg.spec.variant_keys)
         raise ConfigError(key, f"changing it has no effect on this model ({ctx}): nothing to sweep")
 
 
