@@ -11,7 +11,7 @@ import numpy as np
 
 from ._kernel import layout as L
 from ._kernel.codes import REGIMES, STATUSES
-from ._kernel.friction import dynamic_torque_array, pack_friction
+from ._kernel.friction import sliding_torque
 from .errors import ConfigError
 from .params import check, first_bad
 
@@ -39,13 +39,6 @@ def pack(params, n=None):
     """``(P, tw, tT)``: the kernel's parameter vector (or (n, NP) vectors) and the friction table."""
     P, tw, tT = model_of(params).pack(params, 1 if n is None else n)
     return (P[0] if n is None else P), tw, tT
-
-
-def sliding_torque(friction, speed):
-    """Sliding friction torque magnitude (N·m) of a law at speeds (rad/s), by the compiled law."""
-    B, tw, tT = pack_friction(friction, 1)
-    w = np.asarray(speed, dtype=float)
-    return dynamic_torque_array(B[0], 0, tw, tT, np.atleast_1d(w).ravel()).reshape(w.shape)
 
 
 def run_settings(cfg, *, stop: bool, n=None, initial=None):

@@ -108,16 +108,16 @@ def dynamic_torque_array(P, o, tw, tT, speeds):
 
 
 def pack_friction(f, n):
-    """``(block (n, NF), tw, tT)``: a friction record (fields scalars or arrays over n points)."""
-    from ..params import Coulomb, Pavone
-
+    """``(block (n, NF), tw, tT)``: a friction record (:class:`~stickslip.params.Coulomb`,
+    ``Pavone`` or ``Table``, each naming its ``law``; fields scalars or arrays over n points)."""
     B = np.zeros((n, NF))
     B[:, F_TS] = f.static_torque
     tw, tT = np.zeros(2), np.zeros(2)
-    if isinstance(f, Coulomb):
+    law = LAWS[f.law]
+    if law == LAW_COULOMB:
         B[:, F_LAW] = LAW_COULOMB
         B[:, F_TD] = f.dynamic_torque
-    elif isinstance(f, Pavone):
+    elif law == LAW_PAVONE:
         B[:, F_LAW] = LAW_PAVONE
         B[:, F_WR] = np.asarray(f.wob) * np.asarray(f.radius)
         B[:, F_MUS] = f.static_coefficient
@@ -127,3 +127,10 @@ def pack_friction(f, n):
         B[:, F_LAW] = LAW_TABLE
         tw, tT = np.asarray(f.speeds, float), np.asarray(f.torques, float)
     return B, tw, tT
+
+
+def sliding_torque(friction, speed):
+    """Sliding friction torque magnitude (N·m) of a law's record at speeds (rad/s), by the compiled law."""
+    B, tw, tT = pack_friction(friction, 1)
+    w = np.asarray(speed, dtype=float)
+    return dynamic_torque_array(B[0], 0, tw, tT, np.atleast_1d(w).ravel()).reshape(w.shape)

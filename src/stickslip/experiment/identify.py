@@ -54,6 +54,7 @@ import numpy as np
 from ..config import SCHEMA, Config, _check_key, load_config
 from ..errors import ConfigError, DataError, StickSlipError, suggest
 from ..units import DIMENSIONS
+from .fitting import PENALTY, forward_jacobian, white_covariance
 from .metrics import (
     MIN_SLIP,
     MIN_STICK,
@@ -78,7 +79,6 @@ FRICTION_KEYS = {
     "table": ("friction.static_torque", "friction.torques"),
 }
 FLOOR = 0.01  # relative precision asked of the model (1 %)
-PENALTY = 1e3  # residual (in σ) of a feature the simulation does not produce (e.g. no stick-slip)
 PHASE_POINTS = 100
 
 
@@ -592,14 +592,8 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
         def jac(x):
             # forward differences with a fixed step in log-parameter: the features are sampled
             # (breakaways on the sample grid), so an infinitesimal step would see only noise
-            r = fun(x)
-            out = np.empty((r.size, x.size))
-            for j in range(x.size):
-                xj = x.copy()
-                xj[j] += diff_step
-                out[:, j] = (residual(xj) - r) / diff_step
             counter[0] += x.size
-            return out
+            return forward_jacobian(residual, x, diff_step, fun(x))
 
         counter = [0]
         res = least_squares(fun, x0, jac=jac, method="trf", x_scale=1.0, max_nfev=max_nfev, xtol=1e-4, ftol=1e-6)
@@ -621,11 +615,7 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
         method[k] = "torque-speed curve"
     if structural:
         scale = max(1.0, chi2_red) if math.isfinite(chi2_red) else 1.0
-        _u, s, vt = np.linalg.svd(J, full_matrices=False)
-        with np.errstate(divide="ignore"):
-            inv = np.where(s > s.max() * 1e-10, 1.0 / s**2, np.inf) if s.size else s
-        cov = (vt.T * inv) @ vt if np.all(np.isfinite(inv)) else np.full((len(structural),) * 2, np.inf)
-        cov = cov * scale
+        cov = white_covariance(J, scale)
         sd = np.sqrt(np.abs(np.diag(cov)))
         if np.all(np.isfinite(sd)) and np.all(sd > 0):
             corr = cov / np.outer(sd, sd)

@@ -37,6 +37,7 @@ import numpy as np
 
 from ..errors import ConfigError, DataError
 from ..metrics import METRIC_KEYS, _runs, sampled_metrics
+from ..models import normal_force as _nf
 from ..units import RAD_S_PER_RPM as RPM  # rad/s per rpm
 
 __all__ = [
@@ -61,9 +62,10 @@ NOISE_FACTOR = 5.0
 MIN_STICK = 0.010
 #: default longest slip gap filled between stuck samples, s
 MIN_SLIP = 0.010
-#: longest stretch of invalid samples bridged inside a cycle, s; a longer one could hide a stick
+#: longest stretch of invalid samples bridged inside a cycle, s (kept with the normal-force series,
+#: which bridges the same, :mod:`stickslip.models.normal_force`); a longer one could hide a stick
 #: phase or a breakaway, so the cycle holding it is not used
-MAX_GAP = 0.005
+MAX_GAP = _nf.MAX_GAP
 FILTER_ORDER = 4
 _SMOOTH_SAMPLES = 21
 

@@ -49,11 +49,11 @@ from ..errors import ConfigError, DataError, StickSlipError
 from .cycles import check_signals, cycle_residuals, measured_cycles, simulated_breakaways
 from .identify import _as_si, _check_effect, _check_fit_keys
 from .metrics import MIN_SLIP, MIN_STICK, _check_window, data_quality
-from .uncertainty import _covariance, _groups, _profile_effect, bootstrap
+from .fitting import PENALTY, Z95, central_jacobian, profile_effect, sandwich_covariance
+from .uncertainty import bootstrap
 
 __all__ = ["OutputFit", "identify_output", "bootstrap", "signal_rms", "IDENTIFIABLE_SIGMA"]
 
-PENALTY = 1e3
 IDENTIFIABLE_SIGMA = 0.2  # largest σ of log(value) of an identifiable key
 REWEIGHT_CHI2 = 4.0
 REWEIGHT_PASSES = 3
@@ -61,7 +61,6 @@ REWEIGHT_PASSES = 3
 BOUND = math.log(20.0)
 DIFF_STEP = 0.01
 TORQUE_KEYS = ("friction.static_torque", "friction.dynamic_torque", "friction.torques")
-Z95 = 1.959963984540054
 #: the model's outputs are recorded from this long before ``settle`` on, s
 RECORD_MARGIN = 0.5
 
@@ -190,14 +189,6 @@ class _Problem:
                     out[k] = tuple(v * f for v in out[k]) if isinstance(out[k], tuple) else out[k] * f
         return out
 
-    def at_reference(self, x, w=0):
-        """The fitted values at the reference brake force (window 0's), for reporting."""
-        saved, self.factors = self.factors, None
-        try:
-            return self.changes(x, w)
-        finally:
-            self.factors = saved
-
     def simulate(self, x, w):
         from ..simulate import simulate
 
@@ -249,6 +240,37 @@ class _Problem:
             sig = 0.01 if f == "stick_fraction" else 0.01 * abs(target)
             out.append((m[f] - target) / sig if math.isfinite(m[f]) else PENALTY)
         return np.asarray(out) * self.feature_weight
+
+    def fit(self, max_nfev, diff_step, reweight):
+        """Least squares from the start, then up to :data:`REWEIGHT_PASSES` restarts (fresh trust
+        region) with the signal weights re-estimated at the current optimum."""
+        x0 = np.zeros(self.n_params)
+        if np.all(self.residual(x0) == PENALTY):
+            raise DataError("model", "the starting model does not stick-slip in any window: start closer to the rig")
+        res, nfev = self.solve(x0, max_nfev, diff_step)
+        for _ in range(REWEIGHT_PASSES):
+            changed = _reweight(self, res.x) if reweight else False
+            res, n2 = self.solve(res.x, max_nfev, diff_step)
+            nfev += n2
+            if not changed:
+                break
+        return res, nfev
+
+    def solve(self, x0, max_nfev, diff_step):
+        """``least_squares`` (trf, bounded log-parameters) with a central-difference Jacobian of step
+        ``diff_step``: the sampled residual is rough on finer scales (breakaways and transitions fall
+        between samples), and a fine or one-sided step reads that roughness as slope."""
+        from scipy.optimize import least_squares
+
+        x0 = np.clip(x0, -BOUND + 1e-9, BOUND - 1e-9)
+        res = least_squares(self.residual, x0, jac=lambda x: self.jacobian(x, diff_step), method="trf",
+                            max_nfev=max_nfev, xtol=1e-6, ftol=1e-8, x_scale=1.0, bounds=(-BOUND, BOUND))
+        return res, int(res.nfev) + int(res.njev) * 2 * x0.size
+
+    def jacobian(self, x, step=None):
+        """Central differences in log-parameter (step :data:`DIFF_STEP` unless given), for the fit
+        and the covariance (see :meth:`solve`)."""
+        return central_jacobian(self.residual, x, DIFF_STEP if step is None else step, BOUND)
 
 
 def _windows_and_runs(ds, windows):
@@ -401,7 +423,7 @@ def identify_output(ds, config, fit, *, windows=None, local=(), signals=None, se
     prob.sizes = [sum(v.size for s in mc.signals for v in mc.values[s]) + mc.n_cycles + len(prob.features)
                   for mc in prob.cycles]
     prob.diff_step, prob.max_nfev, prob.reweight = diff_step, int(max_nfev), bool(reweight)
-    res, nfev = _fit(prob, max_nfev, diff_step, reweight)
+    res, nfev = prob.fit(max_nfev, diff_step, reweight)
     out = _result(prob, res, windows, runs, base, nfev, _time.perf_counter() - t_start, opts, stick_tolerance,
                   cutoff)
     out._problem = (prob, diff_step)
@@ -435,22 +457,6 @@ def _set_features(prob, features, weight, runs, windows, cutoff, opts):
     prob.features, prob.feature_weight = tuple(features), float(weight)
     prob.targets = [measured_metrics(r, win, stick_tolerance=mc.tolerance, cutoff=cutoff, **opts)
                     for r, win, mc in zip(runs, windows, prob.cycles)]
-
-
-def _fit(prob, max_nfev, diff_step, reweight):
-    """Least squares from the start, then up to :data:`REWEIGHT_PASSES` restarts (fresh trust
-    region) with the signal weights re-estimated at the current optimum."""
-    x0 = np.zeros(prob.n_params)
-    if np.all(prob.residual(x0) == PENALTY):
-        raise DataError("model", "the starting model does not stick-slip in any window: start closer to the rig")
-    res, nfev = _solve(prob, x0, max_nfev, diff_step)
-    for _ in range(REWEIGHT_PASSES):
-        changed = _reweight(prob, res.x) if reweight else False
-        res, n2 = _solve(prob, res.x, max_nfev, diff_step)
-        nfev += n2
-        if not changed:
-            break
-    return res, nfev
 
 
 def _curve_start(base, shared, given, ds, window, stick_tolerance, cutoff, opts, normal_force="mean"):
@@ -504,18 +510,6 @@ def _positive(v) -> bool:
     return isinstance(v, float) and v > 0
 
 
-def _solve(prob, x0, max_nfev, diff_step):
-    """``least_squares`` (trf, bounded log-parameters) with a central-difference Jacobian of step
-    ``diff_step``: the sampled residual is rough on finer scales (breakaways and transitions fall
-    between samples), and a fine or one-sided step reads that roughness as slope."""
-    from scipy.optimize import least_squares
-
-    x0 = np.clip(x0, -BOUND + 1e-9, BOUND - 1e-9)
-    res = least_squares(prob.residual, x0, jac=lambda x: _jacobian(prob, x, diff_step), method="trf",
-                        max_nfev=max_nfev, xtol=1e-6, ftol=1e-8, x_scale=1.0, bounds=(-BOUND, BOUND))
-    return res, int(res.nfev) + int(res.njev) * 2 * x0.size
-
-
 def signal_rms(sim, breaks, mc, weights=None) -> dict:
     """Per signal: RMS difference model − measurement over the window's whole cycles (SI), with
     the cycles re-synchronised as in the fit."""
@@ -554,23 +548,33 @@ def _reweight(prob, x) -> bool:
     return changed
 
 
-def _jacobian(prob, x, step=None):
-    """Central differences in log-parameter (step :data:`DIFF_STEP` unless given), for the fit and
-    the covariance (see :func:`_solve`)."""
-    from scipy.optimize._numdiff import approx_derivative
+def _groups(prob):
+    """The residual's contiguous stretches of one signal in one cycle, grouped per signal and window
+    (the correlated series of the covariance, :func:`~.fitting.sandwich_covariance`): a list of index-array lists.
+    The period and feature terms are one group each of single-entry stretches (independent)."""
+    from .cycles import residual_layout
 
-    step = DIFF_STEP if step is None else step
-    lo = np.full(x.size, -BOUND - 2 * step)
-    return approx_derivative(prob.residual, x, method="3-point", abs_step=step, bounds=(lo, -lo))
+    groups, off = [], 0
+    for mc in prob.cycles:
+        lab = residual_layout(mc)
+        edges = np.flatnonzero(np.diff(lab) != 0) + 1
+        runs = np.split(np.arange(lab.size), edges)
+        for j in range(len(mc.signals)):
+            groups.append([off + s for s in runs if lab[s[0]] == j])
+        groups.append([np.array([off + i]) for i in np.flatnonzero(lab < 0)])
+        off += lab.size
+        groups.append([np.array([off + i]) for i in range(len(prob.features))])
+        off += len(prob.features)
+    return [g for g in groups if g]
 
 
 def _result(prob, res, windows, runs, base, nfev, seconds, opts, stick_tolerance, cutoff):
     x = res.x
     chi2 = float(np.sum(res.fun**2))
     m, n = res.fun.size, x.size
-    J = _jacobian(prob, x, prob.diff_step)
-    sd, corr, s2 = _covariance(J, res.fun, _groups(prob))
-    seen = _profile_effect(prob, x, s2)
+    J = prob.jacobian(x, prob.diff_step)
+    sd, corr, s2 = sandwich_covariance(J, res.fun, _groups(prob))
+    seen = profile_effect(prob.residual, x, s2)
     at_bound = np.abs(x) >= BOUND - 1e-6
     fitted, unc, interval, ident = {}, {}, {}, {}
     for i, k in enumerate(prob.shared):

@@ -1,10 +1,6 @@
-"""Uncertainty of an output-error fit (:mod:`.oefit`): covariance, profile check, bootstrap.
+"""Uncertainty of an output-error fit (:mod:`.oefit`) by the bootstrap (the covariance and the
+profile check are :mod:`.fitting`'s).
 
-* :func:`_covariance` — the sandwich ``cov = (JᵀJ)⁻¹ S (JᵀJ)⁻¹``, ``S`` the Newey–West (HAC)
-  covariance of ``Jᵀr`` over each signal's serially correlated residuals (:func:`_meat`: the
-  encoder quantisation shared through a stick phase, model error); keys without effect are unbounded.
-* :func:`_profile_effect` — does halving or doubling a key alone raise χ² by more than the 95 %
-  χ²₁ quantile (times its variance ratio)? A key that changes nothing does not.
 * :func:`bootstrap` — parametric bootstrap: refits on records resimulated from the fitted model
   through the measurement chain, each replicate checked against the record (:func:`_faithfulness`:
   does it still stick-slip like the record?); too many that do not make the result not valid.
@@ -20,15 +16,9 @@ from .cycles import measured_cycles
 
 __all__ = ["bootstrap"]
 
-PROFILE_STEP = math.log(2.0)
 #: sub-sample phases of a replicate's sampling instants (see :func:`bootstrap`)
 PHASES = 8
 ANGLE_CHANNELS = ("bit_angle", "top_angle")
-CHI2_95 = 3.841458820694124
-#: Newey–West bandwidth (:func:`_bandwidth`): twice the first lag where a signal's residual
-#: autocorrelation falls below HAC_RHO, at most MAX_LAG samples
-HAC_RHO = 0.05
-MAX_LAG = 400
 #: a replicate is faithful to the record (:func:`_faithfulness`) when it keeps this share of the
 #: record's whole cycles (and never needs more than all but one: the replicate's cycles fall at
 #: another phase in the window), its period within PERIOD_TOL (relative) of the record's and its
@@ -42,109 +32,6 @@ STICK_TOL = 0.01
 MAX_UNFAITHFUL = 0.10
 
 
-def _profile_effect(prob, x, s2):
-    """Per parameter: does a factor-2 change either way (the others held) raise the cost by more
-    than the 95 % χ²₁ quantile times that key's variance ratio ``s2`` (3.84 s²ᵢ, :func:`_covariance`:
-    the one-key sandwich variance over the white-noise one)? A key the data do not see fails."""
-    base = float(np.sum(prob.residual(x) ** 2))
-    out = []
-    for i in range(x.size):
-        rises = []
-        for step in (-PROFILE_STEP, PROFILE_STEP):
-            xi = x.copy()
-            xi[i] += step
-            rises.append(float(np.sum(prob.residual(xi) ** 2)) - base)
-        out.append(bool(np.isfinite(s2[i])) and min(rises) > CHI2_95 * s2[i])
-    return out
-
-
-def _groups(prob):
-    """The residual's contiguous stretches of one signal in one cycle, grouped per signal and window
-    (the correlated series of the covariance, :func:`_covariance`): a list of index-array lists.
-    The period and feature terms are one group each of single-entry stretches (independent)."""
-    from .cycles import residual_layout
-
-    groups, off = [], 0
-    for mc in prob.cycles:
-        lab = residual_layout(mc)
-        edges = np.flatnonzero(np.diff(lab) != 0) + 1
-        runs = np.split(np.arange(lab.size), edges)
-        for j in range(len(mc.signals)):
-            groups.append([off + s for s in runs if lab[s[0]] == j])
-        groups.append([np.array([off + i]) for i in np.flatnonzero(lab < 0)])
-        off += lab.size
-        groups.append([np.array([off + i]) for i in range(len(prob.features))])
-        off += len(prob.features)
-    return [g for g in groups if g]
-
-
-def _bandwidth(stretches, r) -> int:
-    """The HAC bandwidth of a signal: twice the lag where the residuals' pooled autocorrelation
-    first falls below 0.05 (:data:`HAC_RHO`), at most :data:`MAX_LAG` and the stretches' length."""
-    longest = max(s.size for s in stretches)
-    top = min(MAX_LAG, longest - 1)
-    if top < 1:
-        return 0
-    acf = np.zeros(top + 1)
-    for s in stretches:
-        v = r[s]
-        for k in range(min(top, v.size - 1) + 1):
-            acf[k] += float(np.dot(v[: v.size - k], v[k:]))
-    if acf[0] <= 0:
-        return 0
-    below = np.flatnonzero(acf[1:] / acf[0] < HAC_RHO)
-    first = int(below[0]) + 1 if below.size else top
-    return int(min(top, 2 * first))
-
-
-def _meat(J, r, groups) -> np.ndarray:
-    """``S = Σ_g Σ_|k|≤L_g (1 − |k|/(L_g+1)) Σ_t g_t g_{t+k}ᵀ``, ``g_t = J_t r_t``: the Newey–West
-    (Bartlett-kernel) estimate of the covariance of the gradient ``Jᵀr``, lags taken within each
-    contiguous stretch of one signal, stretches and signals independent. Each signal's residuals are
-    first scaled up to unit RMS if below it (the noise is at least its estimate, as ``s² ≥ 1``)."""
-    p = J.shape[1]
-    S = np.zeros((p, p))
-    for stretches in groups:
-        idx = np.concatenate(stretches)
-        rms = math.sqrt(float(np.mean(r[idx] ** 2)))
-        if rms == 0:  # an exact match: the nominal, independent noise
-            S += J[idx].T @ J[idx]
-            continue
-        rr = r / rms if rms < 1 else r
-        L = _bandwidth(stretches, rr)
-        for s in stretches:
-            g = J[s] * rr[s][:, None]
-            S += g.T @ g
-            for k in range(1, min(L, s.size - 1) + 1):
-                c = (1.0 - k / (L + 1.0)) * (g[:-k].T @ g[k:])
-                S += c + c.T
-    return S
-
-
-def _covariance(J, r, groups):
-    """The sandwich (HAC) covariance of the least-squares estimate in log-parameter,
-    ``cov = m/(m−n) · A⁺ S A⁺``, ``A = JᵀJ``, ``S`` the Newey–West covariance of ``Jᵀr``
-    (:func:`_meat`): the residuals need not be independent. Returns the σ (∞ for a key without
-    effect or the main part of a direction the data do not see), the correlations, and per key the
-    variance ratio ``S_ii/A_ii`` (the one-key sandwich over the white unit-noise variance)."""
-    m, n = J.shape
-    S = _meat(J, r, groups) * (m / (m - n) if m > n else 1.0)
-    _u, s, vt = np.linalg.svd(J, full_matrices=False)
-    tiny = s <= (s.max() if s.size else 0.0) * 1e-8
-    inv = np.where(tiny, 0.0, 1.0 / np.where(tiny, 1.0, s) ** 2)
-    Ainv = (vt.T * inv) @ vt
-    cov = Ainv @ S @ Ainv
-    sd = np.sqrt(np.abs(np.diag(cov)))
-    norms = np.linalg.norm(J, axis=0)
-    sd[norms <= norms.max() * 1e-8] = np.inf
-    for i in np.flatnonzero(tiny):
-        sd[np.abs(vt[i]) > 0.5] = np.inf
-    with np.errstate(invalid="ignore", divide="ignore"):
-        corr = cov / np.outer(sd, sd)
-        ratio = np.diag(S) / norms**2
-    return sd, corr, np.where(norms > 0, ratio, np.inf)
-
-
 def bootstrap(result, n=20, *, seed=0, max_nfev=None) -> dict:
     """Parametric bootstrap: repeat the whole fit ``n`` times on records resimulated from the fit.
 
@@ -155,7 +42,7 @@ def bootstrap(result, n=20, *, seed=0, max_nfev=None) -> dict:
     torque and current noise estimated from the record, the record's own invalid stretches, and —
     for a signal the model could not follow (reweighted to its misfit, model error) — the fit's
     residual of that signal added back by a moving-block bootstrap (its autocorrelation kept). It
-    is then fitted as the record was (:func:`~.oefit._fit`: same start, breakaways, stick tolerance,
+    is then fitted as the record was (the problem's ``fit``: same start, breakaways, stick tolerance,
     operating point — the replicate's mean brake force — and feature targets measured again, signal
     weights re-estimated). The encoder quantisation repeats nearly identically from cycle to cycle,
     so it does not average out over cycles: its spread comes from the zero and the phase.
@@ -225,11 +112,9 @@ def _refit(p, x_hat, max_nfev, diff_step):
     the refit would stay: the residual is rough on scales finer than its uncertainty), weights
     re-estimated. Should it end above the cost of the parameters the replicate was made with (a
     local minimum: that point is known to be better), it is polished from there instead."""
-    from .oefit import _fit, _solve
-
-    res, _ = _fit(p, max_nfev, diff_step, p.reweight)
+    res, _ = p.fit(max_nfev, diff_step, p.reweight)
     if 2 * res.cost > float(np.sum(p.residual(x_hat) ** 2)):
-        other, _ = _solve(p, x_hat, max_nfev, diff_step)
+        other, _ = p.solve(x_hat, max_nfev, diff_step)
         if other.cost < res.cost:
             res = other
     return res.x
@@ -339,11 +224,6 @@ def _cause(prob, errors) -> str:
     if any(errors):
         return "the resampled model error exceeds the stick tolerance"
     return "the record's noise, resimulated, changes its stick phases"
-
-
-def _replicate_problem(prob, x, runs, rng, errors):
-    """The fit's problem on a replicate of every window, set up as :func:`~.oefit._setup` did."""
-    return _problem_on(prob, _replicate_records(prob, x, runs, rng, errors))
 
 
 def _replicate_records(prob, x, runs, rng, errors):

@@ -15,7 +15,7 @@ system has the clock's constant rate as an unsolvable row), and a driven run goe
 (status ``not converged``): it is never declared steady early on the strength of autonomy.
 
 :func:`from_measurement` takes the series from a measured dataset's ``wob`` channel: invalid
-samples (NaN, ``wob_valid`` False) in runs no longer than :data:`~stickslip.experiment.metrics.MAX_GAP`
+samples (NaN, ``wob_valid`` False) in runs no longer than :data:`MAX_GAP` (5 ms)
 are bridged linearly, as the metrics bridge them; a longer run of invalid samples is refused
 (one-line error naming ``wob``), never interpolated through; a reading below 0 N (a load cell's
 offset) is taken as 0 N, no contact.
@@ -38,6 +38,9 @@ D_M = 1  # the number m of samples; then m times (s), then m forces (N)
 D_HEAD = 2
 #: the smallest force ratio N/N_ref the stick test divides by (a vanishing force: the bit slips)
 TINY = 1e-12
+#: longest stretch of invalid samples bridged by linear interpolation, s (the measured metrics
+#: bridge the same: :data:`stickslip.experiment.metrics.MAX_GAP`)
+MAX_GAP = 0.005
 
 
 @dataclass(frozen=True, eq=False)
@@ -100,8 +103,6 @@ def from_measurement(ds, start: float, stop: float, *, offset: float = 0.0, max_
     :class:`DataError` naming ``wob`` and the stretch. The span is clipped to the record; before
     its first and after its last sample the kernel holds the end values.
     """
-    from ..experiment.metrics import MAX_GAP
-
     if "wob" not in ds:
         raise DataError("wob", "the measurement has no normal-force (wob) channel to drive the model with")
     gap = MAX_GAP if max_gap is None else max_gap

@@ -18,6 +18,7 @@ from __future__ import annotations
 import numpy as np
 
 from .arclength import RESIDUAL_TOL
+from .shooting import multipliers_of
 
 __all__ = ["MultipleShootingProblem", "from_single", "segment", "segments_of", "multipliers_of", "SEGMENTS"]
 
@@ -51,17 +52,6 @@ def segment(pt, y, mode, dt, jacobian=True):
         Phi[:, c] = (pt.flow(yp, mode, pt.eng.SEC_FROZEN, t_stop=dt)[0][pt.idx]
                      - pt.flow(ym, mode, pt.eng.SEC_FROZEN, t_stop=dt)[0][pt.idx]) / (2.0 * d)
     return end[pt.idx], out, Phi
-
-
-def multipliers_of(M, f):
-    """Nontrivial Floquet multipliers: eigenvalues of the monodromy ``M`` on the orthogonal
-    complement of the flow direction ``f`` (an eigenvector of ``M`` with eigenvalue 1)."""
-    n = len(f)
-    if n == 1:
-        return np.zeros(0, dtype=complex)
-    q, _ = np.linalg.qr(np.column_stack([f, np.eye(n)]))
-    B = q[:, 1:n]
-    return np.linalg.eigvals(B.T @ M @ B)
 
 
 class MultipleShootingProblem:
@@ -134,13 +124,6 @@ class MultipleShootingProblem:
         """The engine's flow summaries of the segments at ``z``."""
         pt, ys, T = self.unpack(z)
         return [segment(pt, y, self.mode, T / self.N, False)[1] for y in ys]
-
-    def least_speed(self, z):
-        """The least bit speed over the orbit, in units of its scale (zero at a grazing): over one
-        flow of a period from ``x_0`` (smooth in ``z``, where the least of the segments' minima is not
-        once the minimum crosses a segment's end)."""
-        pt, ys, T = self.unpack(z)
-        return float(segment(pt, ys[0], self.mode, T, False)[1][pt.eng.FL_MIN]) / self.fam.sc[self._b]
 
     def _phase_gradient(self, pt, y):
         fam, g = self.fam, np.empty(self.n)

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _flow
 from .arclength import RESIDUAL_TOL
-from .shooting import section_multipliers
+from .shooting import multipliers_of, section_multipliers
 
 __all__ = ["Family", "EquilibriumProblem", "OrbitProblem"]
 
@@ -129,7 +129,6 @@ class OrbitProblem(_Problem):
             mu = variational_multipliers(pt, y, self.mode, T)
         elif stick > 0.0 and not self.slip:  # an orbit that sticks: the saltation form (finite
             # differences through the events straddle a stick phase that shrinks to nothing)
-            from .multiple import multipliers_of
             from .saltation import monodromy_at
 
             mu = multipliers_of(monodromy_at(pt, y, self.mode, self.m), pt.rhs(y, self.mode)[fam.idx])
@@ -167,7 +166,6 @@ class OrbitProblem(_Problem):
     def _saltation_point(self, y, p, t):
         """``(z, t, rec, tests)`` of the stick-slip orbit through the section point ``y`` at ``p``,
         its multipliers from the monodromy in saltation form."""
-        from .multiple import multipliers_of
         from .saltation import monodromy_at
 
         fam = self.fam
@@ -226,7 +224,6 @@ def near_grazing(least):
 def variational_multipliers(pt, y, mode, T):
     """The nontrivial multipliers of the slip orbit through ``y`` (period ``T``), from the monodromy
     by the variational equation (:func:`.saltation.variational_segment`)."""
-    from .multiple import multipliers_of
     from .saltation import variational_segment
 
     return multipliers_of(variational_segment(pt, y, mode, T), pt.rhs(y, mode)[pt.idx])

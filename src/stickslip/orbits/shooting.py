@@ -109,6 +109,17 @@ def monodromy(pt, y, mode, period, step=FD_STEP):
     return M
 
 
+def multipliers_of(M, f):
+    """Nontrivial Floquet multipliers: eigenvalues of the monodromy ``M`` on the orthogonal
+    complement of the flow direction ``f`` (an eigenvector of ``M`` with eigenvalue 1)."""
+    n = len(f)
+    if n == 1:
+        return np.zeros(0, dtype=complex)
+    q, _ = np.linalg.qr(np.column_stack([f, np.eye(n)]))
+    B = q[:, 1:n]
+    return np.linalg.eigvals(B.T @ M @ B)
+
+
 def section_multipliers(pt, y, mode, DP):
     """Eigenvalues of ``DΠ`` on the tangent space of the section ``{dΩ/dt = 0}`` at ``y``."""
     n = len(pt.idx)
