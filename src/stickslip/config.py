@@ -23,7 +23,7 @@ from .errors import ConfigError, suggest
 from .params import Coulomb, Pavone, Table, Tube, _positive
 from .units import to_si
 
-__all__ = ["Config", "load_config", "SCHEMA", "MODELS", "COMMON", "TUBE"]
+__all__ = ["Config", "load_config", "key_dimension", "key_values", "SCHEMA", "MODELS", "COMMON", "TUBE"]
 
 CHOICES = {
     "friction.law": ("pavone", "coulomb", "table"),
@@ -219,7 +219,9 @@ class Config:
 
     Build with :func:`load_config`. ``values`` holds every given value as given (unit strings kept),
     keyed ``"section.key"``; :meth:`get` returns it in SI. :attr:`params` is the derived, frozen
-    parameter record (:class:`~stickslip.params.DrillString` or :class:`~stickslip.params.TestRig`).
+    parameter record the model builds (``Model.build``: e.g.
+    :class:`~stickslip.models.drill_string.DrillString`, :class:`~stickslip.models.test_rig.TestRig`),
+    :attr:`spec` the model's declaration (:class:`~stickslip.models.base.Model`).
     """
 
     model: str
@@ -402,3 +404,29 @@ def _tube_partial(cfg: Config, sec: str):
         cfg.require(f"{sec}.{k}")
     return Tube(cfg.get(f"{sec}.length"), cfg.get(f"{sec}.outer_diameter"), cfg.get(f"{sec}.inner_diameter"),
                 cfg.get(f"{sec}.density", math.nan), section=sec)
+
+
+def key_dimension(config, key: str) -> str:
+    """Dimension name of a numeric config key (a key of :data:`stickslip.units.DIMENSIONS`).
+
+    Raises :class:`~stickslip.errors.ConfigError` for an unknown key (with the nearest suggestion)
+    or a non-numeric one (a choice such as ``friction.law``, or a list such as ``friction.speeds``).
+    """
+    cfg = load_config(config)
+    if not isinstance(key, str) or "." not in key:
+        raise ConfigError(str(key), "expected a config key 'section.key', e.g. 'top_drive.speed' or 'bit.wob'")
+    dim = _check_key(cfg.model, key)
+    if dim == "choice" or dim.startswith("list:"):
+        kind = "a choice" if dim == "choice" else "a list"
+        raise ConfigError(key, f"is {kind}, not a number: a sweep needs a numeric key "
+                               "(e.g. top_drive.speed, top_drive.torque, bit.wob, friction.decay)")
+    return dim
+
+
+def key_values(config, key: str, values, field: str | None = None, *, limit=None):
+    """``(values, dimension)``: the SI values of an axis over a numeric config key (a spec string or a
+    sequence; :func:`stickslip.units.axis_values`), and the key's dimension (:func:`key_dimension`)."""
+    from .units import axis_values
+
+    dim = key_dimension(config, key)
+    return axis_values(values, dim, field or key, limit=limit), dim

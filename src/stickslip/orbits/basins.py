@@ -33,11 +33,11 @@ def _axis(cfg, states, spec, field):
         raise ConfigError(field, f"unknown state {name!r}; one of {', '.join(n for n in names)}")
     var = states[names.index(name)]
     dim = UNIT_DIMENSIONS.get(var.units, "dimensionless")
-    from ..sweep.values import parse_spec
-    from ..units import to_si
+    from ..sweep.limits import check_size
+    from ..units import parse_spec, to_si
 
     if isinstance(values, str):
-        v = parse_spec(values, dim, field)
+        v = parse_spec(values, dim, field, limit=check_size)
     else:
         v = np.array([to_si(x, dim, field) for x in np.ravel(values).tolist()], dtype=float)
     if v.size < 1 or not np.all(np.isfinite(v)):

@@ -155,11 +155,11 @@ def continuation(cfg, key, start, stop):
 
 
 def _values(cfg, key, start, stop):
-    from ..sweep.values import sweep_values
+    from ..config import key_values
 
     _flow.parameter_setter(cfg, key)
-    a = sweep_values(cfg, key, [start], "--from")[0][0]
-    b, dim = sweep_values(cfg, key, [stop], "--to")
+    a = key_values(cfg, key, [start], "--from")[0][0]
+    b, dim = key_values(cfg, key, [stop], "--to")
     if a == b[0]:
         raise ConfigError("--to", "continuation needs start != stop")
     return float(a), float(b[0]), dim

@@ -16,7 +16,8 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..sweep.values import key_units, sweep_values
+from ..config import key_values
+from ..units import si_units as key_units
 from .arclength import corrector, follow
 from .continuation import branches
 from .multiple import MultipleShootingProblem, from_single, segments_of
@@ -148,8 +149,8 @@ def window_curves(cfg, key, start, stop, y, kinds=("hopf", "grazing")):
 
     cfg = load_config(cfg)
     ykey, a, b = y
-    (q0, q1), ydim = sweep_values(cfg, ykey, [a, b], "y")
-    (p0, p1), dim = sweep_values(cfg, key, [start, stop], "--from")
+    (q0, q1), ydim = key_values(cfg, ykey, [a, b], "y")
+    (p0, p1), dim = key_values(cfg, key, [start, stop], "--from")
     fam, brs = branches(cfg.replace({ykey: q0}), key, p0, p1)
     rows = [(k, v, w) for k in kinds for v, w in curve(fam, brs, (ykey, q0, q1), k)]
     return xr.Dataset(

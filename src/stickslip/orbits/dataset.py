@@ -40,7 +40,7 @@ def to_dataset(fam, brs, dim):
                 cols[k].append(float(rec[k]))
         special += [(kind, fam.p(z), b) for kind, z, _ in br.special]
     special = _dedupe(special, 1e-9 * fam.span)
-    from ..sweep.values import key_units
+    from ..units import si_units as key_units
 
     key = fam.key
     units = key_units(dim)

@@ -10,8 +10,9 @@ from __future__ import annotations
 import numpy as np
 import xarray as xr
 
-from ..config import load_config
-from ..sweep.values import key_units, sweep_values
+from ..config import key_values, load_config
+from ..sweep.limits import check_size
+from ..units import si_units as key_units
 from .continuation import continuation
 
 __all__ = ["bistable_window", "window_edges"]
@@ -33,9 +34,9 @@ def bistable_window(cfg, key, start, stop, y):
     """Window edges in ``key`` for each value of ``y = (key, values)``; a dataset over ``y``."""
     cfg = load_config(cfg)
     ykey, spec = y
-    ys, dim = sweep_values(cfg, ykey, spec, "y")
+    ys, dim = key_values(cfg, ykey, spec, "y", limit=check_size)
     rows = [window_edges(continuation(cfg.replace({ykey: float(v)}), key, start, stop)) for v in ys]
-    units = key_units(sweep_values(cfg, key, [start], "--from")[1])
+    units = key_units(key_values(cfg, key, [start], "--from")[1])
     a = np.array(rows).reshape(len(ys), 3)
     return xr.Dataset({name: (ykey, a[:, i], {"units": units}) for i, name in
                        enumerate(("hopf", "stick_slip_end", "slip_orbit_grazing"))},
