@@ -1,6 +1,11 @@
-"""Compiled physics and integrator (numba). Private: the public API is in the parent package.
+"""The compiled engine (numba). Private: the public API is in the parent package; a model author's
+is :mod:`stickslip.models.api`.
 
-One source of truth: the friction laws (:mod:`.friction`), the equations of motion of both models
-(:mod:`.models`) and the event-driven Dormand–Prince integrator (:mod:`.integrate`) are written once
-here and called both by :func:`stickslip.simulate` and by the batch sweep engine (:mod:`.batch`).
+Written once for every model: the event-driven Dormand–Prince integrator, event location, steady-state
+detection, linear stability and batch entry points (:mod:`.engine`, a template bound to each model's
+kernel by :mod:`.build`), the friction laws (:mod:`.friction`), the status and regime table
+(:mod:`.codes`) and the layout of the settings and summary vectors (:mod:`.layout`); the delay
+integrator (:mod:`.dde_engine`, :mod:`.dde_build`, :mod:`.history`) for models with memory. The
+equations of motion are the models' own (:mod:`stickslip.models`), and every run — a single
+:func:`stickslip.simulate` or a sweep's points — goes through the same engine.
 """

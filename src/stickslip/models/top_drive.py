@@ -206,11 +206,6 @@ def steady_gains(P, o):
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def torque_limit(P, o):
-    return P[o + T_TMAX]
-
-
-@njit(cache=True, inline="always", error_model="numpy")
 def is_linear(P, o):
     """True if the drive's equations are linear in the state: no torque limit, no rate limit."""
     return P[o + T_TMAX] == math.inf and not P[o + T_LAG] > 0.0

@@ -140,8 +140,9 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
     Returns
     -------
     dict
-        Arrays of length ``len(points)`` keyed as :data:`OUTPUTS`, plus ``final_state`` (n, 5) and
-        ``final_mode`` (n,), the state and mode each run ended in (to continue from).
+        Arrays of length ``len(points)`` keyed as :data:`OUTPUTS`, plus ``final_state`` (n, NS: the
+        model's state count) and ``final_mode`` (n,: contact 0's mode), the state and mode each run
+        ended in (to continue from).
     """
     base = load_config(config)
     if getattr(base.spec, "delay_kernel", ""):  # a model with memory: the delay integrator
