@@ -19,12 +19,11 @@ import pytest
 from conftest import ROOT
 
 SRC = ROOT / "src"
-#: circles left, each a deferred import: the wave solver's run behind ``simulate``'s dispatch,
-#: the delay models behind the runner's, and the well's sections read by the string builder
+#: circles left, each a deferred import: the wave solver's run behind ``simulate``'s dispatch and
+#: the delay models behind the runner's
 KNOWN = {
     frozenset({"stickslip.models.waves_run", "stickslip.simulate"}),
     frozenset({"stickslip.models.delay_base", "stickslip.sweep.runner"}),
-    frozenset({"stickslip.models._multi_section_build", "stickslip.well.torque_drag"}),
 }
 
 

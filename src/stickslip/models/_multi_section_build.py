@@ -15,6 +15,8 @@ from ..errors import ConfigError
 from . import top_drive as td
 from ..params import Tube, _positive, check, first_bad, shear_modulus
 from ..well.components import COMPONENT, WELL
+from ..well.components import section_count as _count
+from ..well.components import read_section as _section
 
 __all__ = ["SCHEMA", "MultiSection", "build", "discretize", "GRAVITY"]
 
@@ -102,46 +104,11 @@ class MultiSection:
 
 
 # ------------------------------------------------------------------ sections
-def _count(cfg) -> int:
-    idx = sorted({int(k[len("section["):k.index("]")]) for k in cfg.values if k.startswith("section[")})
-    if not idx:
-        raise ConfigError("section", "missing: give the string as [[section]] tables, from the top down")
-    if idx != list(range(len(idx))):
-        raise ConfigError(f"section[{next(i for i in range(len(idx) + 1) if i not in idx)}]", "missing: sections are numbered from 0 without gaps")
-    return len(idx)
-
-
 def _scalar(field, v, what):
     a = np.asarray(v, dtype=float)
     if a.ndim and not np.all(a == a.flat[0]):
         raise ConfigError(field, f"cannot be swept: it changes the {what}")
     return float(a.flat[0]) if a.ndim else float(a)
-
-
-def _section(cfg, i):
-    sec = f"section[{i}]"
-    name = cfg.get(f"{sec}.name", f"section {i}")
-    length = cfg.require(f"{sec}.length")
-    od, id_ = cfg.require(f"{sec}.outer_diameter"), cfg.require(f"{sec}.inner_diameter")
-    tube = Tube(length, od, id_, cfg.require(f"{sec}.density", "the element inertias"), section=sec)
-    if cfg.has(f"{sec}.shear_modulus"):
-        for k in ("youngs_modulus", "poisson_ratio"):
-            if cfg.has(f"{sec}.{k}"):
-                raise ConfigError(f"{sec}.{k}", "given together with shear_modulus: give one of them")
-        G = cfg.get(f"{sec}.shear_modulus")
-    else:
-        if not cfg.has(f"{sec}.youngs_modulus"):
-            raise ConfigError(f"{sec}.shear_modulus", "missing required value (or give youngs_modulus and poisson_ratio)")
-        E = cfg.get(f"{sec}.youngs_modulus")
-        nu = np.asarray(cfg.require(f"{sec}.poisson_ratio", "with youngs_modulus"), dtype=float)
-        ok = (nu > -1.0) & (nu < 0.5)
-        check(f"{sec}.poisson_ratio", ok, lambda: f"must lie in (-1, 0.5), got {first_bad(nu, ok):g}")
-        _positive(f"{sec}.youngs_modulus", E)
-        G = shear_modulus(E, nu)
-    _positive(f"{sec}.shear_modulus", G)
-    mud = cfg.get(f"{sec}.mud_damping_factor", cfg.get("damping.mud_damping_factor", 0.0))
-    _positive(f"{sec}.mud_damping_factor", mud, allow_zero=True)
-    return str(name), tube, G, mud
 
 
 def discretize(cfg, lengths) -> list:

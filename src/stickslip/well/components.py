@@ -22,9 +22,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import ConfigError
-from ..params import Tube, _positive
+from ..params import Tube, _positive, check, first_bad, shear_modulus
 
-__all__ = ["Section", "Well", "STEEL", "COMPONENT", "WELL", "components", "well_from_config", "GRAVITY"]
+__all__ = ["Section", "Well", "STEEL", "COMPONENT", "WELL", "components", "well_from_config", "GRAVITY",
+           "section_count", "read_section"]
 
 GRAVITY = 9.80665  # m/s²
 #: steel: Young's modulus (Pa), shear modulus (Pa), density (kg/m³)
@@ -189,3 +190,41 @@ def well_from_config(cfg) -> Well:
         if s < d:
             raise ConfigError(f"well.{region}_static", f"must not be below {region}_dynamic ({s:g} < {d:g})")
     return Well(survey.extended_to(bit), shoe, hole, rho_m, *cased, *open_, bit)
+
+
+# ------------------------------------------------------------------ a string's [[section]] tables
+def section_count(cfg) -> int:
+    """The number of ``[[section]]`` tables of a string's config (numbered from 0 without gaps)."""
+    idx = sorted({int(k[len("section["):k.index("]")]) for k in cfg.values if k.startswith("section[")})
+    if not idx:
+        raise ConfigError("section", "missing: give the string as [[section]] tables, from the top down")
+    if idx != list(range(len(idx))):
+        raise ConfigError(f"section[{next(i for i in range(len(idx) + 1) if i not in idx)}]", "missing: sections are numbered from 0 without gaps")
+    return len(idx)
+
+
+def read_section(cfg, i):
+    """Section ``i`` of a string's config: ``(name, Tube, G (Pa), mud damping factor (N·s/rad per m))``."""
+    sec = f"section[{i}]"
+    name = cfg.get(f"{sec}.name", f"section {i}")
+    length = cfg.require(f"{sec}.length")
+    od, id_ = cfg.require(f"{sec}.outer_diameter"), cfg.require(f"{sec}.inner_diameter")
+    tube = Tube(length, od, id_, cfg.require(f"{sec}.density", "the element inertias"), section=sec)
+    if cfg.has(f"{sec}.shear_modulus"):
+        for k in ("youngs_modulus", "poisson_ratio"):
+            if cfg.has(f"{sec}.{k}"):
+                raise ConfigError(f"{sec}.{k}", "given together with shear_modulus: give one of them")
+        G = cfg.get(f"{sec}.shear_modulus")
+    else:
+        if not cfg.has(f"{sec}.youngs_modulus"):
+            raise ConfigError(f"{sec}.shear_modulus", "missing required value (or give youngs_modulus and poisson_ratio)")
+        E = cfg.get(f"{sec}.youngs_modulus")
+        nu = np.asarray(cfg.require(f"{sec}.poisson_ratio", "with youngs_modulus"), dtype=float)
+        ok = (nu > -1.0) & (nu < 0.5)
+        check(f"{sec}.poisson_ratio", ok, lambda: f"must lie in (-1, 0.5), got {first_bad(nu, ok):g}")
+        _positive(f"{sec}.youngs_modulus", E)
+        G = shear_modulus(E, nu)
+    _positive(f"{sec}.shear_modulus", G)
+    mud = cfg.get(f"{sec}.mud_damping_factor", cfg.get("damping.mud_damping_factor", 0.0))
+    _positive(f"{sec}.mud_damping_factor", mud, allow_zero=True)
+    return str(name), tube, G, mud

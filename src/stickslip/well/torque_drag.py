@@ -118,8 +118,9 @@ def _fits(well, sections):
 
 
 def _sections(cfg):
-    from ..models._multi_section_build import _count, _section
     from .components import Section
+    from .components import read_section as _section
+    from .components import section_count as _count
 
     out = []
     for i in range(_count(cfg)):
