@@ -466,11 +466,31 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
     DataError
         A window without stick-slip cycles or without the signals needed.
     """
-    from ..simulate import simulate
-    from .drive import at_mean_force, check_force, window_drive
+    from .drive import check_force
 
     normal_force = check_force(normal_force)
-    base = load_config(config)
+    base, keys, features = _check_request(load_config(config), fit, features, waveform, settle, start)
+    if "time" not in ds.coords and "time" not in ds:
+        raise DataError("time", "the dataset needs a 'time' coordinate (s)")
+    window = _check_window(window, np.asarray(ds["time"].values, dtype=float))
+    base, operating = _operating_point(ds, base, keys, window, operating_point)
+    m = _measured(ds, window, features, stick_tolerance=stick_tolerance, cutoff=cutoff, min_stick=min_stick,
+                  min_slip=min_slip)
+    driven = normal_force == "series"
+    if driven and "bit.wob" not in operating:
+        raise ConfigError("normal_force", "'series' needs a wob channel and bit.wob in the model, not fitted")
+    # stage 1: friction, from the torque-speed curve
+    friction_keys = [k for k in keys if k.startswith("friction.")]
+    fvals, fsig, curve, cfg1 = _friction(base, friction_keys, ds, window, m["opts"], bins, driven)
+    # stage 2: the other keys, from the cycle
+    prob = _FeatureProblem.setup(cfg1, [k for k in keys if not k.startswith("friction.")], ds, window,
+                                 float(settle), m, features, waveform, driven)
+    fit_ = prob.fit(max_nfev, diff_step)
+    return _identification(prob, fit_, ds, base, keys, fvals, fsig, curve, window, m, operating)
+
+
+def _check_request(base: Config, fit, features, waveform, settle, start):
+    """The fitted keys and features, checked; the config with the starting values given."""
     keys = _check_fit_keys(base, fit)
     features = tuple(features or ())
     for f in features:
@@ -488,11 +508,11 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
             raise ConfigError("start", f"{k} is not among the fitted keys ({', '.join(keys)})")
     if start:
         base = base.replace({k: _as_si(k, v, base) for k, v in start.items()})
+    return base, keys, features
 
-    # the measured side
-    if "time" not in ds.coords and "time" not in ds:
-        raise DataError("time", "the dataset needs a 'time' coordinate (s)")
-    window = _check_window(window, np.asarray(ds["time"].values, dtype=float))
+
+def _operating_point(ds, base, keys, window, operating_point):
+    """The config at the window's mean measured WOB (when it has ``bit.wob``, not fitted), and that change."""
     operating = {}
     if operating_point and "wob" in ds and base.has("bit.wob") and "bit.wob" not in keys:
         from .compare import _channel_mean
@@ -501,10 +521,14 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
         if math.isfinite(wob) and wob > 0:
             operating["bit.wob"] = wob
             base = base.replace(operating)
-    probe = prepare(ds, window, stick_tolerance=stick_tolerance, cutoff=cutoff, min_stick=min_stick,
-                    min_slip=min_slip)
-    tol = probe.tolerance
-    opts = {"stick_tolerance": tol, "cutoff": cutoff, "min_stick": min_stick, "min_slip": min_slip}
+    return base, operating
+
+
+def _measured(ds, window, features, **settings) -> dict:
+    """The measured side: the detection options (``opts``, the stick tolerance resolved), the
+    window's metrics and mean cycle, the features' σ and the waveform's, the sample rate."""
+    probe = prepare(ds, window, **settings)
+    opts = {**settings, "stick_tolerance": probe.tolerance}
     meas = measured_metrics(ds, window, **opts)
     if meas["regime"] != "stick-slip":
         raise DataError("window", f"the measured window {window[0]:g}–{window[1]:g} s is not stick-slip "
@@ -512,115 +536,153 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
     mcyc = cycle_features(ds, window, phase_points=PHASE_POINTS, **opts)
     if mcyc["n_cycles"] < 2:
         raise DataError("window", "fewer than 2 complete stick-slip cycles in the window")
-    sigma = _feature_sigma(meas, mcyc, features)
     wave_sigma = np.sqrt(np.nan_to_num(mcyc["waveform_std"]) ** 2 / mcyc["n_cycles"]
                          + (FLOOR * abs(meas["bit_speed_max"])) ** 2)
+    return {"opts": opts, "measured": meas, "cycle": mcyc, "sigma": _feature_sigma(meas, mcyc, features),
+            "wave_sigma": wave_sigma, "sample_rate": probe.sample_rate}
 
-    # stage 1: friction
-    friction_keys = [k for k in keys if k.startswith("friction.")]
-    structural = [k for k in keys if not k.startswith("friction.")]
-    driven = normal_force == "series"
-    if driven and "bit.wob" not in operating:
-        raise ConfigError("normal_force", "'series' needs a wob channel and bit.wob in the model, not fitted")
-    fvals, fsig, curve = _friction_stage(base, friction_keys, at_mean_force(ds, window) if driven else ds, window,
-                                         opts, bins)
+
+def _friction(base, keys, ds, window, opts, bins, driven):
+    """Stage 1: the friction keys from the window's torque–speed curve (at the mean force when
+    the measured force drives the model); the config with them."""
+    from .drive import at_mean_force
+
+    fvals, fsig, curve = _friction_stage(base, keys, at_mean_force(ds, window) if driven else ds, window, opts, bins)
     try:
-        cfg1 = base.replace(fvals) if fvals else base
+        cfg = base.replace(fvals) if fvals else base
     except ConfigError as exc:
         raise DataError("bit_torque", f"the friction fitted from the torque-speed curve is not valid ({exc})") from None
+    return fvals, fsig, curve, cfg
 
-    # stage 2: the cycle
-    span = window[1] - window[0]
-    dt = 1.0 / probe.sample_rate
-    sim_window = (settle, settle + span)
-    sim_base = cfg1.replace({"simulation.duration": settle + span + dt, "simulation.output_step": dt})
-    drive = window_drive(ds, window, settle, settle + span + dt) if driven else None
-    p0 = {}
-    for k in structural:
-        v = sim_base.get(k)
-        if v is None or not (isinstance(v, float) and v > 0):
-            raise ConfigError(k, f"needs a positive starting value in the model config (or start=...), got {v!r}")
-        _check_effect(sim_base, k, v)
-        p0[k] = v
-    x0 = np.zeros(len(structural))
-    n_feat = len(features)
 
-    def run(x):
-        changes = {k: p0[k] * math.exp(float(u)) for k, u in zip(structural, x)}
-        cfg = sim_base.replace(changes) if changes else sim_base
-        return simulate(cfg, normal_force=drive)
+@dataclass
+class _Fit:
+    """What stage 2 found: the log-parameters, the residual and Jacobian there, and the solver's report."""
 
-    def feats_of(sim):
-        m = measured_metrics(sim, sim_window, **opts)
-        c = cycle_features(sim, sim_window, phase_points=PHASE_POINTS, **opts) if waveform else None
+    x: np.ndarray
+    residual: np.ndarray
+    jacobian: object
+    success: bool
+    message: str
+    nfev: int
+
+
+@dataclass
+class _FeatureProblem:
+    """Stage 2 of :func:`identify`: the structural keys' log-parameters ``x`` (a key's value
+    ``p0 · exp(x)``), each evaluation a run from rest measured like the record over ``window``."""
+
+    base: Config  # the config of the simulated runs (duration, sample step set)
+    keys: list
+    p0: dict
+    features: tuple
+    measured: dict
+    sigma: dict
+    window: tuple  # the compared span of the simulated run, s
+    opts: dict
+    waveform: bool = False
+    measured_cycle: dict = None
+    wave_sigma: object = None
+    drive: object = None  # the measured normal force driving the runs (normal_force="series")
+    _cache: dict = field(default_factory=dict, repr=False)
+
+    @classmethod
+    def setup(cls, cfg, keys, ds, window, settle, m, features, waveform, driven):
+        from .drive import window_drive
+
+        span = window[1] - window[0]
+        dt = 1.0 / m["sample_rate"]
+        base = cfg.replace({"simulation.duration": settle + span + dt, "simulation.output_step": dt})
+        drive = window_drive(ds, window, settle, settle + span + dt) if driven else None
+        p0 = {}
+        for k in keys:
+            v = base.get(k)
+            if v is None or not (isinstance(v, float) and v > 0):
+                raise ConfigError(k, f"needs a positive starting value in the model config (or start=...), got {v!r}")
+            _check_effect(base, k, v)
+            p0[k] = v
+        return cls(base, list(keys), p0, features, m["measured"], m["sigma"], (settle, settle + span), m["opts"],
+                   waveform, m["cycle"], m["wave_sigma"], drive)
+
+    def run(self, x):
+        """The simulated run at log-parameters ``x``."""
+        from ..simulate import simulate
+
+        changes = {k: self.p0[k] * math.exp(float(u)) for k, u in zip(self.keys, x)}
+        cfg = self.base.replace(changes) if changes else self.base
+        return simulate(cfg, normal_force=self.drive)
+
+    def features_of(self, sim):
+        m = measured_metrics(sim, self.window, **self.opts)
+        c = cycle_features(sim, self.window, phase_points=PHASE_POINTS, **self.opts) if self.waveform else None
         return m, c
 
-    def residual(x):
+    def residual(self, x):
+        """``(sim_f − meas_f)/σ_f`` per feature (+ the waveform's points); :data:`~.fitting.PENALTY` where not produced."""
         try:
-            m, c = feats_of(run(x))
+            m, c = self.features_of(self.run(x))
         except StickSlipError:
-            return np.full(n_feat + (PHASE_POINTS if waveform else 0), PENALTY)
+            return np.full(len(self.features) + (PHASE_POINTS if self.waveform else 0), PENALTY)
         r = []
-        for f in features:
+        for f in self.features:
             v = m[f]
-            r.append((v - meas[f]) / sigma[f] if math.isfinite(v) else PENALTY)
-        if waveform:
+            r.append((v - self.measured[f]) / self.sigma[f] if math.isfinite(v) else PENALTY)
+        if self.waveform:
             wv = c["waveform"] if c is not None and c["n_cycles"] > 0 else None
             if wv is None or not np.all(np.isfinite(wv)):
                 r.extend([PENALTY] * PHASE_POINTS)
             else:
-                r.extend((wv - mcyc["waveform"]) / wave_sigma / math.sqrt(PHASE_POINTS))
+                r.extend((wv - self.measured_cycle["waveform"]) / self.wave_sigma / math.sqrt(PHASE_POINTS))
         return np.asarray(r, dtype=float)
 
-    success, message, nfev, corr = True, "friction only", 0, None
-    x = x0
-    if structural:
+    def _cached(self, x):
+        key = tuple(np.round(x, 14))
+        if key not in self._cache:
+            self._cache.clear()
+            self._cache[key] = self.residual(x)
+        return self._cache[key]
+
+    def fit(self, max_nfev, diff_step) -> _Fit:
+        """``least_squares`` (trf) from the start, a forward-difference Jacobian of fixed step in
+        log-parameter (the features are sampled: breakaways on the sample grid, so an infinitesimal
+        step would see only noise). No keys: the residual at the start."""
+        x0 = np.zeros(len(self.keys))
+        if not self.keys:
+            return _Fit(x0, self.residual(x0), None, True, "friction only", 0)
         from scipy.optimize import least_squares
 
-        r0 = residual(x0)
-        if np.all(r0 == PENALTY):
+        if np.all(self.residual(x0) == PENALTY):
             raise DataError("window", "the starting model does not stick-slip: start from values closer to the rig")
-        cache = {}
-
-        def fun(x):
-            key = tuple(np.round(x, 14))
-            if key not in cache:
-                cache.clear()
-                cache[key] = residual(x)
-            return cache[key]
+        counter = [0]
 
         def jac(x):
-            # forward differences with a fixed step in log-parameter: the features are sampled
-            # (breakaways on the sample grid), so an infinitesimal step would see only noise
             counter[0] += x.size
-            return forward_jacobian(residual, x, diff_step, fun(x))
+            return forward_jacobian(self.residual, x, diff_step, self._cached(x))
 
-        counter = [0]
-        res = least_squares(fun, x0, jac=jac, method="trf", x_scale=1.0, max_nfev=max_nfev, xtol=1e-4, ftol=1e-6)
-        x, success, message, nfev = res.x, bool(res.success), str(res.message), int(res.nfev) + counter[0]
-        J = res.jac
-        rvec = res.fun
-    else:
-        rvec = residual(x0)
-        J = None
+        res = least_squares(self._cached, x0, jac=jac, method="trf", x_scale=1.0, max_nfev=max_nfev, xtol=1e-4,
+                            ftol=1e-6)
+        return _Fit(res.x, res.fun, res.jac, bool(res.success), str(res.message), int(res.nfev) + counter[0])
 
-    m_eff = n_feat + (1 if waveform else 0)
-    chi2 = float(np.sum(rvec**2))
-    dof = m_eff - len(structural)
+
+def _identification(prob, fit_, ds, base, keys, fvals, fsig, curve, window, m, operating) -> Identification:
+    """The result: fitted values (friction from stage 1, the others from stage 2, with their σ
+    ``cov = s² (JᵀJ)⁻¹``, ``s² = max(1, χ²/dof)``), the fitted run and its comparison."""
+    meas, mcyc, features, opts = m["measured"], m["cycle"], prob.features, m["opts"]
+    m_eff = len(features) + (1 if prob.waveform else 0)
+    chi2 = float(np.sum(fit_.residual**2))
+    dof = m_eff - len(prob.keys)
     chi2_red = chi2 / dof if dof > 0 else math.nan
-    fitted, unc, method, units = {}, {}, {}, {}
-    for k in friction_keys:
-        fitted[k] = fvals[k]
-        unc[k] = fsig[k]
-        method[k] = "torque-speed curve"
-    if structural:
+    fitted, unc, method, units, corr = {}, {}, {}, {}, None
+    for k in (k for k in keys if k.startswith("friction.")):
+        fitted[k], unc[k], method[k] = fvals[k], fsig[k], "torque-speed curve"
+    if prob.keys:
         scale = max(1.0, chi2_red) if math.isfinite(chi2_red) else 1.0
-        cov = white_covariance(J, scale)
+        cov = white_covariance(fit_.jacobian, scale)
         sd = np.sqrt(np.abs(np.diag(cov)))
         if np.all(np.isfinite(sd)) and np.all(sd > 0):
             corr = cov / np.outer(sd, sd)
-        for i, k in enumerate(structural):
-            v = p0[k] * math.exp(float(x[i]))
+        for i, k in enumerate(prob.keys):
+            v = prob.p0[k] * math.exp(float(fit_.x[i]))
             fitted[k] = v
             unc[k] = float(v * sd[i]) if math.isfinite(sd[i]) else math.inf
             method[k] = "cycle features"
@@ -628,27 +690,23 @@ def identify(ds, config, fit, *, window=None, features=DEFAULT_FEATURES, wavefor
         dim = _check_key(base.model, k)
         units[k] = DIMENSIONS.get(dim.removeprefix("list:"), "") or "1"
     ordered = {k: fitted[k] for k in keys}
-    final_cfg = base.replace(ordered)  # base: the given config (+ start values, + operating point)
-
-    sim = run(x)
-    sm, scyc = measured_metrics(sim, sim_window, **opts), cycle_features(sim, sim_window, phase_points=PHASE_POINTS,
-                                                                           **opts)
+    sim = prob.run(fit_.x)
+    sm = measured_metrics(sim, prob.window, **opts)
+    scyc = cycle_features(sim, prob.window, phase_points=PHASE_POINTS, **opts)
     rel = {}
     for f in FEATURES:
         a, b = meas[f], sm[f]
-        if f == "stick_fraction":
-            rel[f] = b - a
-        else:
-            rel[f] = (b - a) / abs(a) if a else math.nan
+        rel[f] = b - a if f == "stick_fraction" else ((b - a) / abs(a) if a else math.nan)
     wrms = float(np.sqrt(np.mean((scyc["waveform"] - mcyc["waveform"]) ** 2))) if scyc["n_cycles"] else math.nan
-    resid = {f: float(rvec[i]) for i, f in enumerate(features)}
     return Identification(
-        config=final_cfg, fitted=ordered, uncertainty={k: unc[k] for k in keys},
+        config=base.replace(ordered),  # base: the given config (+ start values, + operating point)
+        fitted=ordered, uncertainty={k: unc[k] for k in keys},
         initial={k: base.get(k) for k in keys}, method={k: method[k] for k in keys}, units=units,
-        measured=meas, simulated=sm, features=features, residuals=resid, relative_errors=rel,
-        sigma=sigma, residual_norm=math.sqrt(chi2), chi2_reduced=chi2_red, waveform_rms=wrms, simulation=sim,
-        sim_window=sim_window, window=window, stick_tolerance=tol, cutoff=cutoff, measured_cycle=mcyc,
-        simulated_cycle=scyc, curve=curve, success=success, message=message, nfev=nfev, correlation=corr,
-        structural_keys=tuple(structural), operating=operating, measured_dataset=ds,
-        quality=data_quality(ds, window, **opts),
+        measured=meas, simulated=sm, features=features,
+        residuals={f: float(fit_.residual[i]) for i, f in enumerate(features)}, relative_errors=rel,
+        sigma=prob.sigma, residual_norm=math.sqrt(chi2), chi2_reduced=chi2_red, waveform_rms=wrms, simulation=sim,
+        sim_window=prob.window, window=window, stick_tolerance=opts["stick_tolerance"], cutoff=opts["cutoff"],
+        measured_cycle=mcyc, simulated_cycle=scyc, curve=curve, success=fit_.success, message=fit_.message,
+        nfev=fit_.nfev, correlation=corr, structural_keys=tuple(prob.keys), operating=operating,
+        measured_dataset=ds, quality=data_quality(ds, window, **opts),
     )
