@@ -116,7 +116,8 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
     ds = run_dataset(model, p, t, data)
     attrs = {"model": cfg.model, "config": cfg.to_toml(), "rtol": float(G[L.G_RTOL])}
     attrs.update(model.attrs(p))
-    attrs["static_torque"] = float(p.friction.static_torque)
+    if getattr(p, "friction", None) is not None:  # contact 0's friction law (every built-in model has one)
+        attrs["static_torque"] = float(p.friction.static_torque)
     attrs["stick_tolerance"] = float(cfg.get("friction.stick_tolerance"))
     if normal_force is not None:
         attrs["normal_force"] = f"driven by a series ({p.normal_force.source or 'given'}), reference {p.normal_force.reference:g} N"

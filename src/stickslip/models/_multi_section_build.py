@@ -13,10 +13,8 @@ import numpy as np
 from ..config import COMMON
 from ..errors import ConfigError
 from . import top_drive as td
-from ..params import Tube, _positive, check, first_bad, shear_modulus
+from ..params import _positive, check
 from ..well.components import COMPONENT, WELL
-from ..well.components import section_count as _count
-from ..well.components import read_section as _section
 
 __all__ = ["SCHEMA", "MultiSection", "build", "discretize", "GRAVITY"]
 
