@@ -117,7 +117,8 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
     ds = run_dataset(model, p, t, data)
     attrs = {"model": cfg.model, "config": cfg.to_toml(), "rtol": float(G[L.G_RTOL])}
     attrs.update(model.attrs(p))
-    attrs["static_torque"] = float(p.friction.static_torque)
+    if getattr(p, "friction", None) is not None:  # contact 0's friction law (every built-in model has one)
+        attrs["static_torque"] = float(p.friction.static_torque)
     attrs["stick_tolerance"] = float(cfg.get("friction.stick_tolerance"))
     if normal_force is not None:
         attrs["normal_force"] = f"driven by a series ({p.normal_force.source or 'given'}), reference {p.normal_force.reference:g} N"
@@ -201,12 +202,11 @@ def run_dataset(model, p, t, data):
 
 
 def _driven(cfg, p, normal_force):
-    """The rig record with a normal-force series attached (reference: the config's bit.wob)."""
-    import dataclasses
-
+    """The record with a normal-force series attached (reference: the config's bit.wob), by the
+    model's ``with_normal_force``."""
     from .models.normal_force import as_normal_force
 
-    if not hasattr(p, "normal_force"):
+    drive = cfg.spec.with_normal_force
+    if drive is None:
         raise ConfigError("normal_force", f"model '{cfg.model}' takes no normal-force series (only test_rig does)")
-    nf = as_normal_force(normal_force).with_reference(cfg.get("bit.wob"))
-    return dataclasses.replace(p, normal_force=nf)
+    return drive(p, as_normal_force(normal_force).with_reference(cfg.get("bit.wob")))

@@ -35,7 +35,10 @@ def _num(a):
 
 
 def _small(ds) -> bool:
-    return ds.attrs.get("model") not in ("drill_string", "multi_section", "rgd")
+    """A laboratory-sized model: torques in N·m (``Model.torque_scale``), not kN·m."""
+    from ..plotting.runs import small_torques
+
+    return small_torques(ds)
 
 
 def _axis(ds, key):

@@ -500,7 +500,7 @@ MODEL = register_delay(DelayModel(
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs,
     choices={"hoist.mode": ("rate", "load"), "simulation.initial": ("rest", "equilibrium")},
     defaults={"wear_flat.geometry": 1.0, "string.axial_damping": 0.0, "string.torsional_damping": 0.0},
-    delay_kernel=__name__, stability=linear_stability, events=EVENT_NAMES,
+    delay_kernel=__name__, stability=linear_stability, events=EVENT_NAMES, torque_scale=(1e-3, "kN·m"),
     refusal="the RGD model is a delay equation: its state is a history, which periodic-orbit shooting "
             "and continuation do not carry yet",
 ))
