@@ -36,7 +36,7 @@ import functools
 from .errors import ConfigError
 from .units import DIMENSIONS
 
-__all__ = ["SYSTEMS", "current", "check", "use", "unit", "convert"]
+__all__ = ["SYSTEMS", "current", "check", "use", "unit", "convert", "display_units"]
 
 #: the unit systems of printed and plotted output
 SYSTEMS = ("si", "field")
@@ -136,3 +136,15 @@ def unit_of(si: str, *, small: bool = False, system: str | None = None) -> tuple
     if dim is None:
         return str(si), 1.0
     return unit(dim, small=small, system=system)
+
+
+def display_units(system: str) -> dict:
+    """The display units of ``system`` ("si" or "field") as ``{quantity: (SI per displayed unit,
+    symbol)}`` for the torque-and-drag output; from this module's table."""
+    dims = {"length": "length", "force": "force", "torque": "torque", "force_per_length": "force_per_length",
+            "speed": "angular_speed", "density": "density"}
+    out = {}
+    for q, dim in dims.items():
+        label, factor = unit(dim, system=system)
+        out[q] = (1.0 / factor, label)
+    return out

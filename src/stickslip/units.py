@@ -17,24 +17,11 @@ import re
 from .errors import ConfigError
 
 __all__ = ["to_si", "parse_spec", "axis_values", "si_units", "registry", "DIMENSIONS", "RPM_PER_RAD_S",
-           "RAD_S_PER_RPM", "display_units"]
+           "RAD_S_PER_RPM"]
 
 #: unit conversions of the display edge (plots, printed summaries): rpm per rad/s and back
 RPM_PER_RAD_S = 30.0 / math.pi
 RAD_S_PER_RPM = math.pi / 30.0
-
-def display_units(system: str) -> dict:
-    """The display units of ``system`` ("si" or "field") as ``{quantity: (SI per displayed unit,
-    symbol)}`` for the torque-and-drag output; the table is :mod:`stickslip.display`'s."""
-    from . import display
-
-    dims = {"length": "length", "force": "force", "torque": "torque", "force_per_length": "force_per_length",
-            "speed": "angular_speed", "density": "density"}
-    out = {}
-    for q, dim in dims.items():
-        label, factor = display.unit(dim, system=system)
-        out[q] = (1.0 / factor, label)
-    return out
 
 
 #: expected dimension name -> pint unit whose SI magnitude we return

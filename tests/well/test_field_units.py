@@ -67,7 +67,7 @@ def test_use_sets_and_restores_the_system():
 
 def test_the_explorer_and_torque_drag_read_the_same_table():
     from stickslip.explore.units import unit_table
-    from stickslip.units import display_units
+    from stickslip.display import display_units
 
     assert unit_table(False)["torque"]["US"] == list(display.unit("torque", system="field"))
     assert unit_table(True)["force"]["US"] == list(display.unit("force", small=True, system="field"))

@@ -23,7 +23,7 @@ def register(sub):
 
 def run(args) -> int:
     from .. import load_config
-    from ..units import display_units
+    from ..display import display_units
     from ..well.torque_drag import torque_drag
     from .common import input_config_path
     from .outputs import check_outputs, plot_path

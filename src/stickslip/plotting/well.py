@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..units import display_units
+from ..display import display_units
 
 __all__ = ["plot_torque_drag", "plot_survey"]
 
