@@ -110,6 +110,10 @@ def _parse(key: str, dim: str, value, model=None):
         if value not in opts:
             raise ConfigError(key, f"must be one of {', '.join(map(repr, opts))}, got {value!r}{suggest(str(value), opts)}")
         return value
+    if dim == "boolean":
+        if not isinstance(value, bool):
+            raise ConfigError(key, f"expected true or false, got {value!r}")
+        return value
     if dim == "text":
         if not isinstance(value, str):
             raise ConfigError(key, f"expected a string, got {value!r}")

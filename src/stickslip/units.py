@@ -63,6 +63,7 @@ DIMENSIONS = {
     "dimensionless": "",
     "speed": "m/s",  # a rate of penetration (ROP)
     "axial_damping": "N*s/m",
+    "axial_damping_per_length": "N*s/m**2",
 }
 
 

@@ -32,14 +32,18 @@ SCHEMA = {
     "component": dict(COMPONENT),
     "well": dict(WELL),
     "discretization": {"element_length": "length", "elements": "dimensionless"},
-    "dynamics": {"method": "choice"},
+    "dynamics": {"method": "choice", "axial": "boolean"},
+    "hoist": {"mode": "choice", "rate": "speed", "load": "force"},
+    "rock": {"intrinsic_specific_energy": "pressure", "cutting_ratio": "dimensionless", "contact_strength": "pressure"},
+    "wear_flat": {"length": "length", "friction": "dimensionless", "geometry": "dimensionless"},
     "damping": {"mud_damping_factor": "damping_per_length", "structural_damping_ratio": "dimensionless",
+                "axial_mud_damping_factor": "axial_damping_per_length",
                 "top": "rotational_damping", "bit": "rotational_damping"},
     "top_drive": dict(td.SCHEMA),
     "contact": {"static_friction_coefficient": "dimensionless", "dynamic_friction_coefficient": "dimensionless",
                 "mud_density": "density", "survey": "survey", "regularization_speed": "angular_speed"},
     **COMMON,
-    "bit": {**COMMON["bit"], "inertia": "inertia"},
+    "bit": {**COMMON["bit"], "inertia": "inertia", "blades": "dimensionless"},
 }
 
 
@@ -76,6 +80,7 @@ class MultiSection:
     drive: object = None  # the packed top drive (models.top_drive.TopDrive)
     method: str = "lumped"  # [dynamics] method: "lumped" (the engine's chain) or "characteristics" (models.waves)
     time_step: float = 0.0  # the wave solver's Δt (s): every cell's travel time (0 for "lumped")
+    axial: object = None  # the axial string (models._axial_build.Axial) with dynamics.axial = true
 
     model = "multi_section"
 
@@ -176,7 +181,19 @@ def discretize(cfg, lengths) -> list:
     return counts
 
 
-def wave_cells(cfg, lengths, speeds):
+def _rounded(tau, dt, N):
+    """Largest-remainder rounding of the τ_s/Δt to whole cells (each at least 1) summing to N."""
+    exact = tau / dt
+    n = np.maximum(np.floor(exact).astype(int), 1)
+    while n.sum() < N:
+        n[np.argmax(exact - n)] += 1
+    while n.sum() > N:
+        k = np.argmax(np.where(n > 1, n - exact, -np.inf))
+        n[k] -= 1
+    return n
+
+
+def wave_cells(cfg, lengths, speeds, axial_speeds=None):
     """Cells per section and the time step Δt (s) of the wave solver (models.waves): every cell is
     crossed in Δt, so section s has ``n_s = τ_s/Δt`` cells, τ_s = L_s/c_s its travel time. Δt is
     Σ τ_s / N (the total travel time exact): N = ``elements`` when given, else the N in
@@ -202,7 +219,31 @@ def wave_cells(cfg, lengths, speeds):
             break
     if sum(best[1]) > MAX_ELEMENTS:
         raise ConfigError("discretization.element_length", f"gives {sum(best[1])} cells, at most {MAX_ELEMENTS}")
-    return best[1], best[2]
+    if axial_speeds is None:
+        return best[1], best[2]
+    return _joint_cells(cfg, tau, np.array(lengths) / np.array(axial_speeds), n0)
+
+
+def _joint_cells(cfg, tau, tau_a, n0):
+    """Both waves one cell per common step (``dynamics.axial``): the N in [N0, 1.5 N0] (exactly N0
+    when ``elements`` is given) whose Δt = Σ τ_s / N leaves the smallest relative error in any
+    section's torsional or axial travel time, and in the axial total (the torsional total is exact).
+    Returns (torsional cells, Δt, axial cells) per section."""
+    best = None
+    last = n0 if cfg.has("discretization.elements") else n0 + max(1, n0 // 2)
+    for N in range(n0, last + 1):
+        dt = tau.sum() / N
+        n = _rounded(tau, dt, N)
+        na = _rounded(tau_a, dt, max(int(round(tau_a.sum() / dt)), tau_a.size))
+        err = max(float(np.max(np.abs(n * dt / tau - 1.0))), float(np.max(np.abs(na * dt / tau_a - 1.0))),
+                  abs(na.sum() * dt / tau_a.sum() - 1.0))
+        if best is None or err < best[0] - 1e-15:
+            best = (err, [int(v) for v in n], dt, [int(v) for v in na])
+        if N > MAX_ELEMENTS:
+            break
+    if sum(best[1]) > MAX_ELEMENTS:
+        raise ConfigError("discretization.element_length", f"gives {sum(best[1])} cells, at most {MAX_ELEMENTS}")
+    return best[1], best[2], best[3]
 
 
 def _per_element(values, counts):
@@ -229,7 +270,19 @@ def build(cfg) -> MultiSection:
     lengths = [_scalar(f"section[{i}].length", t.length, "number of elements") for i, (_, t, _, _) in enumerate(secs)]
     method = cfg.get("dynamics.method")
     speeds = [_scalar(f"section[{i}].shear_modulus", np.sqrt(g / t.density), "wave grid") for i, (_, t, g, _) in enumerate(secs)]
-    counts, dt = (wave_cells(cfg, lengths, speeds) if method == "characteristics" else (discretize(cfg, lengths), 0.0))
+    axial = bool(cfg.get("dynamics.axial", False))
+    if axial and method != "characteristics":
+        raise ConfigError("dynamics.axial", "needs dynamics.method = 'characteristics' (the axial wave is the wave solver's)")
+    if cfg.get("friction.law") == "cutting" and not axial:
+        raise ConfigError("friction.law", "'cutting' needs dynamics.axial = true (the depth of cut is the bit's axial motion)")
+    if axial:
+        from ._axial_build import youngs_modulus
+
+        ca = [_scalar(f"section[{i}].youngs_modulus", np.sqrt(youngs_modulus(cfg, i, x) / x.tube.density), "wave grid")
+              for i, x in enumerate(string)]
+        counts, dt, acounts = wave_cells(cfg, lengths, speeds, ca)
+    else:
+        counts, dt = (wave_cells(cfg, lengths, speeds) if method == "characteristics" else (discretize(cfg, lengths), 0.0))
     le = np.concatenate([np.full(c, L / c) for L, c in zip(lengths, counts)])
     depth = np.concatenate([[0.0], np.cumsum(le)])
     Ip = _per_element([t.polar_moment for _, t, _, _ in secs], counts)
@@ -254,13 +307,30 @@ def build(cfg) -> MultiSection:
     ws, wd, eps = _wall(cfg, well, string, counts, depth)
     Z = Ip * np.sqrt(G * rho)
     drive = td.build(cfg, _String(w1, Z[..., 0], J_top, cfg.get("damping.top", 0.0)))
-    return MultiSection(
+    rec = MultiSection(
         elements=int(sum(counts)), depth=depth, element_section=np.repeat(np.arange(len(secs)), counts),
         names=tuple(s[0] for s in secs), stiffness=k, structural_damping=c, node_inertia=J, mud_damping=mud,
         wall_static=ws, wall_dynamic=wd, wave_speed=np.sqrt(G / rho), impedance=Z,
-        friction=cfg.friction, bit_inertia=Jbit, bit_damping=cfg.get("damping.bit", 0.0),
+        friction=_friction(cfg), bit_inertia=Jbit, bit_damping=cfg.get("damping.bit", 0.0),
         top_damping=cfg.get("damping.top", 0.0), regularization_speed=eps, first_mode=w1,
         structural_damping_ratio=xi, method=method, time_step=dt, **_drive_fields(drive, J_top))
+    if not axial:
+        return rec
+    from dataclasses import replace
+
+    from ._axial_build import build_axial
+
+    return replace(rec, axial=build_axial(cfg, rec, well, string, acounts))
+
+
+def _friction(cfg):
+    """The bit's torsional law; ``cutting`` (the wave solver's axial bit, models.waves_axial) packs a
+    placeholder the cutting bit does not use."""
+    if cfg.get("friction.law") == "cutting":
+        from ..params import Coulomb
+
+        return Coulomb(1e-9, 0.0)
+    return cfg.friction
 
 
 def _first_mode(k, J):

@@ -426,7 +426,8 @@ MODEL = register(Model(
     outputs=(Variable("bit_torque", "N*m", "friction torque on the bit"),
              Variable("surface_torque", "N*m", "driving torque at the top")),
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs, coords=coords,
-    choices={"top_drive.mode": tuple(TOP_MODES), "dynamics.method": ("lumped", "characteristics")},
+    choices={"top_drive.mode": tuple(TOP_MODES), "dynamics.method": ("lumped", "characteristics"),
+             "hoist.mode": ("rate", "load"), "friction.law": ("pavone", "coulomb", "table", "cutting")},
     defaults={"top_drive.mode": "speed", "dynamics.method": "lumped"}, lists=("section", "component"),
 ))
 

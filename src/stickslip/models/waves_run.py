@@ -96,11 +96,19 @@ def simulate_waves(cfg, *, output_from=0.0):
     t = np.arange(int(math.ceil(output_from / step * (1 - 1e-12))), n) * step
     P, tw, tT = ms.pack(p, 1)
     P = np.ascontiguousarray(P[0])
-    W, T, TH, SC = march(p, P, tw, tT, initial_state(cfg, p, P, tw, tT), t, duration)
+    if p.axial is not None:
+        from .waves_axial_run import initial_axial, march_axial
+
+        out, SC = march_axial(p, P, tw, tT, initial_axial(cfg, p, P, tw, tT), t, duration)
+        W, T, TH = out[:, 0], out[:, 1], out[:, 2]
+    else:
+        W, T, TH, SC = march(p, P, tw, tT, initial_state(cfg, p, P, tw, tT), t, duration)
     data = {"bit_angle": TH[:, -1], "top_angle": TH[:, 0], "twist": TH[:, 0] - TH[:, -1], "bit_speed": W[:, -1],
             "top_speed": W[:, 0], "bit_torque": SC[:, 0], "surface_torque": SC[:, 1], "string_angle": TH,
             "string_speed": W, "string_torque": T, "stuck": SC[:, 2].astype(np.int8)}
     ds = run_dataset(ms.MODEL, p, t, data)
+    if p.axial is not None:
+        _axial_variables(ds, p, out, SC)
     attrs = {"model": cfg.model, "config": cfg.to_toml(), "method": "characteristics",
              "time_step": float(p.time_step), "rtol": math.nan}
     attrs.update(ms.attrs(p))
@@ -110,6 +118,20 @@ def simulate_waves(cfg, *, output_from=0.0):
     attrs["n_steps"] = int(math.ceil(duration / p.time_step * (1 - 1e-12)))
     ds.attrs.update(attrs)
     return tag(ds, "run")
+
+
+def _axial_variables(ds, p, out, SC):
+    """The axial run variables on the dataset (and the axial grid's attributes)."""
+    from .waves_axial_run import AXIAL_VARIABLES
+
+    vals = {"bit_axial_speed": SC[:, 3], "wob": SC[:, 4], "hookload": SC[:, 5], "axial_speed": out[:, 3],
+            "tension": out[:, 4]}
+    for name, units, long_name in AXIAL_VARIABLES:
+        v = vals[name]
+        ds[name] = (("time",) if v.ndim == 1 else ("time", "depth"), v, {"units": units, "long_name": long_name})
+    ax = p.axial
+    ds.attrs.update(axial=1, axial_cells=int(ax.cells), axial_wave_time=ax.wave_time, hoist=ax.hoist,
+                    bit_law="cutting" if ax.cutting else "torsional")
 
 
 def _summary(t, w, stuck, duration, sampled_metrics, severity):

@@ -1,0 +1,296 @@
+"""The axial–torsional wave solver (``[dynamics] axial = true`` with ``method = "characteristics"``).
+
+The axial wave ``ρA v_t = F_x + w cos θ − (sources)``, ``F_t = EA v_x`` (F the tension, v the
+speed down the hole) has the invariants ``F − Z_a v`` (down, at ``c_a = √(E/ρ)``) and ``F + Z_a v``
+(up), ``Z_a = A√(Eρ)``. It runs on its own grid, each axial cell crossed in the common step Δt, so
+both waves move one cell per step exactly. The solver carries the tension as its deviation from the
+hanging (static) tension, so gravity — a constant source — is balanced exactly and a string at rest
+stays at rest to the last bit.
+
+An axial node j between cells ``Z_u`` (above) and ``Z_l`` (below) receives ``A`` from above and
+``B`` from below; with ``F_above = A + Z_u v``, ``F_below = B − Z_l v`` its balance is
+
+    (Z_u + Z_l + d_a) v + F_wall,a = B − A,
+
+and it emits ``B − 2 Z_l v`` down and ``A + 2 Z_u v`` up. The wall contact lives at the torsional
+nodes (the finer grid): each interior torsional node i is a guest of its nearest axial node j (its
+host), and the host's axial balance is split evenly among its guests (``s = 1/count``): guest i
+solves the exact 2-D set-valued Coulomb law on its sliding velocity ``(v_i, ω_i r_i)``,
+
+    s M_a v_i + F_a ∋ s (B − A),   (M_t/r²) u_i + F_u ∋ (A_t − B_t)/r,   F = (F_a, F_u),
+    |F| ≤ μ_s F_N (stuck: v_i = u_i = 0),   F = μ_k F_N (v_i, u_i)/|(v_i, u_i)| (slipping),
+
+(:func:`contact2d`), and the host moves at ``v = Σ s v_i``, which satisfies its balance with the sum
+of its guests' forces exactly. ``F_N`` is the soft-string normal force at the node's live tension.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+from . import multi_section as ms
+from . import top_drive as td
+from .waves import M_TD, _record, bit_step, top_step
+
+TWO_PI = 2.0 * math.pi
+NSC = 6  # scalars per output row: bit torque, surface torque, stuck, bit axial speed, WOB, hook load
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def contact2d(ra, Ma, ru, Mu, Fs, Fk, mode, m):
+    """The 2-D set-valued contact ``diag(Ma, Mu) u + F ∋ r`` (u = (v, ω r)): stuck while
+    ``|r| ≤ F_s`` (``F_k`` once slipping), else ``F = F_k u/|u|``, i.e. ``u_k = r_k m/(M_k m + 1)``
+    with ``m = |u|/F_k`` the root of ``Σ r_k²/(M_k m + 1)² = F_k²`` (decreasing and convex in m:
+    Newton from the left, warm-started from the last step's m). Returns ``(v, u, mode, m)``."""
+    r2 = ra * ra + ru * ru
+    lim = Fk if mode != 0 else Fs
+    if r2 <= lim * lim:
+        return 0.0, 0.0, 0, m
+    if Fk <= 0.0:
+        return ra / Ma, ru / Mu, 1, m
+    F2 = Fk * Fk
+    if m > 0.0:
+        pa, pu = 1.0 / (Ma * m + 1.0), 1.0 / (Mu * m + 1.0)
+        if ra * ra * pa * pa + ru * ru * pu * pu - F2 < 0.0:
+            m = 0.0
+    else:
+        m = 0.0
+    for _ in range(60):
+        pa, pu = 1.0 / (Ma * m + 1.0), 1.0 / (Mu * m + 1.0)
+        ga, gu = ra * pa, ru * pu
+        G = ga * ga + gu * gu - F2
+        dG = -2.0 * (ga * ga * Ma * pa + gu * gu * Mu * pu)
+        step = G / dG
+        m -= step
+        if -step <= 1e-15 * m:
+            break
+    return ra * m / (Ma * m + 1.0), ru * m / (Mu * m + 1.0), 1, m
+
+
+@njit(cache=True, error_model="numpy")
+def cut_step(cut, Za, Aa, Jb, K, dt, A0, A1, w, mode, ws, wd):
+    """One step of the cutting bit (Detournay–Defourny), axially massless on the last axial cell
+    (``Z_a``, arriving invariant ``Aa``), torsionally the bit node ``J_b ω' = A − K ω − T``.
+
+    With ``R = −Aa`` the force the string presses the still bit with: lifted (R ≤ 0: W = T = 0), held
+    by the wear flats (R ≤ a l σ: v = 0, W = R), or cutting, where the instantaneous depth of cut
+    ``d_n = 2π v/(n ω)`` and ``W = W_f + n a ζ ε d_n`` with ``R − Z_a v = W`` give
+    ``d_n = (2π/n)(R − W_f)/(Z_a ω + 2π a ζ ε)`` and ``T = ½ n a² ε d_n + ½ γ μ a W_f``: a torque
+    ``c₁/(Z_a ω + K_w) + T_f`` falling with ω; the torsional step (trapezoidal, set-valued at the
+    new speed) is then a quadratic in ω. Returns ``(ω, mode, v, W, T)``."""
+    a, n, eps, zeta, sigma, l, mu, gamma = cut[0], cut[1], cut[2], cut[3], cut[4], cut[5], cut[6], cut[7]
+    R = -Aa
+    Kw = TWO_PI * a * zeta * eps
+    wfm = a * l * sigma
+    if R <= 0.0:
+        Wf, c1 = 0.0, 0.0
+    elif R <= wfm:
+        Wf, c1 = R, 0.0
+    else:
+        Wf, c1 = wfm, math.pi * a * a * eps * (R - wfm)
+    Tf = 0.5 * gamma * mu * a * Wf
+    T0 = c1 / Kw + Tf
+    if Jb > 0.0:
+        M = Jb / dt + 0.5 * K
+        r = (Jb / dt - 0.5 * K) * w + 0.5 * (A0 + A1)
+    else:
+        M = K
+        r = A1
+    om = 0.0
+    if r > T0 + ws or (mode > 0 and r > Tf + wd):
+        a2, a1, a0 = M * Za, M * Kw + (Tf + wd - r) * Za, (Tf + wd - r) * Kw + c1
+        disc = a1 * a1 - 4.0 * a2 * a0
+        if disc >= 0.0:
+            q = -0.5 * (a1 + math.copysign(math.sqrt(disc), a1))
+            x1, x2 = q / a2, (a0 / q if q != 0.0 else 0.0)
+            big = max(x1, x2)
+            if a0 < 0.0 or (mode > 0 and a1 < 0.0 and big > 0.0):
+                om = big
+        if om > 0.0:
+            mode = 1
+    elif r < -(Tf + ws) or (mode < 0 and r < -(Tf + wd)):
+        om = (r + Tf + wd) / M
+        mode = -1 if om < 0.0 else 0
+        om = min(om, 0.0)
+    if om == 0.0:
+        mode = 0
+    if om > 0.0 and R > wfm:
+        v = om * (R - wfm) / (Za * om + Kw)
+        T = c1 / (Za * om + Kw) + Tf
+    elif R <= 0.0:
+        v, T = R / Za, 0.0
+    else:
+        v = 0.0
+        T = (c1 / Kw + Tf) if om > 0.0 else (min(max(r, -T0), T0) if mode == 0 else -Tf)
+    W = R - Za * v
+    return om, mode, v, W, T
+
+
+@njit(cache=True, error_model="numpy")
+def _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit, va, Fd, S_t, lo, frac, bitT, cutting,
+         W, hook, buf, sc):
+    """The state at a step as one output row: the torsional fields (``waves._record``) and the
+    axial speed and tension at the torsional nodes, the scalars."""
+    _record(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit, buf[0:1], buf[1:2], buf[2:3], sc, 0)
+    n = Z.size
+    for i in range(n + 1):
+        j, f = lo[i], frac[i]
+        buf[3, i] = (1.0 - f) * va[j] + f * va[j + 1]
+        buf[4, i] = S_t[i] + (1.0 - f) * Fd[j] + f * Fd[j + 1]
+    if cutting:
+        sc[0, 0] = bitT
+    sc[0, 3] = va[va.size - 1]
+    sc[0, 4] = W
+    sc[0, 5] = hook
+
+
+@njit(cache=True, error_model="numpy")
+def _mix(pb, ps, nb, ns, out, osc, j, f):
+    g = 1.0 - f
+    for k in range(pb.shape[0]):
+        for i in range(pb.shape[1]):
+            out[j, k, i] = g * pb[k, i] + f * nb[k, i]
+    for k in range(ps.shape[1]):
+        osc[j, k] = g * ps[0, k] + f * ns[0, k]
+    osc[j, 2] = ps[0, 2] if f < 0.5 else ns[0, 2]
+
+
+@njit(cache=True, error_model="numpy")
+def _guests(j, ra, Ma, carry, a, b, w, th, mode, mus, Z, d, fs, fk, first, count, lo, frac, Fd, S_t, rad, k2, k1,
+            k0, ig0, dt):
+    """The torsional guests of axial node j, in order (the torsional carry passed on): each its
+    2-D contact (or none), its torsional emissions. Returns (v of the host, carry)."""
+    cnt = count[j]
+    if cnt == 0:
+        return ra / Ma, carry
+    s = 1.0 / cnt
+    vj = 0.0
+    for i in range(first[j], first[j] + cnt):
+        A = carry
+        B = b[i]
+        wo = w[i]
+        Mt = Z[i - 1] + Z[i] + d[i]
+        if fs[i] > 0.0 or fk[i] > 0.0:
+            q, f = lo[i], frac[i]
+            T = S_t[i] + (1.0 - f) * Fd[q] + f * Fd[q + 1]
+            g = math.sqrt(max(k2[i] * T * T + 2.0 * k1[i] * T + k0[i], 0.0)) * ig0[i]
+            r = rad[i]
+            vi, ui, mi, m = contact2d(s * ra, s * Ma, (A - B) / r, Mt / (r * r), fs[i] * g, fk[i] * g, mode[i], mus[i])
+            mode[i] = mi
+            mus[i] = m
+            wi = ui / r
+        else:
+            vi = ra / Ma
+            wi = (A - B) / Mt
+        vj += s * vi
+        w[i] = wi
+        th[i] += 0.5 * dt * (wo + wi)
+        carry = a[i]
+        a[i] = B + 2.0 * Z[i] * wi
+        b[i - 1] = A - 2.0 * Z[i - 1] * wi
+    return vj, carry
+
+
+@njit(cache=True, error_model="numpy")
+def run_axial(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va, Fd,
+              S_t, first, count, lo, frac, rad, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut, hook0, t_out,
+              out, osc):
+    """March ``nsteps`` common steps of both waves from the state (torsional as :func:`waves.run`;
+    axial: ``aa``/``ba`` the deviation invariants in flight, cell j's down-going one arriving at
+    node j+1, its up-going one at node j; ``va`` the node speeds, ``Fd`` the node tensions' deviation
+    from the hanging tension), writing output rows at ``t_out`` (linear between steps): ``out[j]``
+    (5, N+1) = speed, torque, angle, axial speed, tension at the torsional nodes; ``osc[j]`` the
+    scalars. ``rate_mode``: the top moves at ``V``; else its deviation tension is ``Ftop``. The bit
+    carries ``Wbit`` (torsional laws) or cuts (``cut``, 8 values). Returns the outputs written."""
+    n = Z.size
+    M = Za.size
+    nout = t_out.size
+    cutting = cut.size > 0
+    ys = np.empty_like(yt)
+    D = np.empty((4, yt.size))
+    pb, nb = np.empty((5, n + 1)), np.empty((5, n + 1))
+    ps, ns = np.empty((1, NSC)), np.empty((1, NSC))
+    K = Z[n - 1] + P[ms.C_BIT] + d[n]
+    A_bit = b[n - 1] + 2.0 * Z[n - 1] * w[n]
+    B_top = a[0] - 2.0 * Z[0] * w[0]
+    wset = td.speed(P, ms.TD0)
+    ws_bit, wd_bit = P[ms.WS_BIT], P[ms.WD_BIT]
+    W = Wbit if not cutting else -(aa[M - 1] + Za[M - 1] * va[M])
+    T_bit = 0.0
+    jo = 0
+    while jo < nout and t_out[jo] <= 0.0:
+        _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, va, Fd, S_t, lo, frac, T_bit,
+             cutting, W, hook0 + Fd[0], pb, ps)
+        _mix(pb, ps, pb, ps, out, osc, jo, 0.0)
+        jo += 1
+    fresh = False
+    for k in range(nsteps):
+        t1 = (k + 1) * dt
+        due = jo < nout and t_out[jo] <= t1 * (1.0 + 1e-13)
+        if due and not fresh:
+            _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, va, Fd, S_t, lo, frac,
+                 T_bit, cutting, W, hook0 + Fd[0], pb, ps)
+        # the top: torsional node 0 (the drive), axial node 0 (the hoist)
+        B1 = b[0]
+        wo = w[0]
+        if speed_mode:
+            w[0] = wset
+        else:
+            yt[0] = w[0]
+            mode[0] = top_step(P, yt, B_top, B1, Z[0], d[0], Jt, dt, fs[0], fk[0], mode[0], D, ys)
+            w[0] = yt[0]
+        th[0] += 0.5 * dt * (wo + w[0])
+        carry = a[0]
+        a[0] = B1 + 2.0 * Z[0] * w[0]
+        B_top = B1
+        Ba = ba[0]
+        if rate_mode:
+            va[0] = V
+            Fd[0] = Ba - Za[0] * V
+        else:
+            Fd[0] = Ftop
+            va[0] = (Ba - Ftop) / Za[0]
+        carry_a = aa[0]
+        aa[0] = Fd[0] - Za[0] * va[0]
+        # the interior axial nodes, each with its torsional guests
+        for j in range(1, M):
+            Aa = carry_a
+            Ba = ba[j]
+            Ma = Za[j - 1] + Za[j] + da[j]
+            vj, carry = _guests(j, Ba - Aa, Ma, carry, a, b, w, th, mode, mus, Z, d, fs, fk, first, count, lo, frac,
+                                Fd, S_t, rad, k2, k1, k0, ig0, dt)
+            va[j] = vj
+            Fd[j] = 0.5 * (Aa + Za[j - 1] * vj + Ba - Za[j] * vj)
+            carry_a = aa[j]
+            aa[j] = Ba - 2.0 * Za[j] * vj
+            ba[j - 1] = Aa + 2.0 * Za[j - 1] * vj
+        # the bit
+        wo = w[n]
+        if cutting:
+            wn, mn, vb, W, T_bit = cut_step(cut, Za[M - 1], carry_a, Jb, K, dt, A_bit, carry, w[n], mode[n],
+                                            ws_bit, wd_bit)
+        else:
+            wn, mn = bit_step(P, tw, tT, Jb, K, dt, A_bit, carry, w[n], mode[n])
+            vb = (-W - carry_a) / Za[M - 1]
+        w[n] = wn
+        mode[n] = mn
+        th[n] += 0.5 * dt * (wo + wn)
+        A_bit = carry
+        b[n - 1] = carry - 2.0 * Z[n - 1] * wn
+        va[M] = vb
+        Fd[M] = -W
+        ba[M - 1] = -W + Za[M - 1] * vb
+        if due:
+            _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, va, Fd, S_t, lo, frac,
+                 T_bit, cutting, W, hook0 + Fd[0], nb, ns)
+            while jo < nout and t_out[jo] <= t1 * (1.0 + 1e-13):
+                f = min(max((t_out[jo] - k * dt) / dt, 0.0), 1.0)
+                _mix(pb, ps, nb, ns, out, osc, jo, f)
+                jo += 1
+            pb, nb = nb, pb
+            ps, ns = ns, ps
+        fresh = due
+    return jo
