@@ -107,6 +107,20 @@ def wave_frequencies(tau, Z, *, top_inertia=0.0, bit_inertia=0.0, top="fixed", b
     return np.array(roots) / (2.0 * math.pi)
 
 
+def _axial_modes(p, top, bit, n):
+    """The axial wave's modes (``dynamics.axial = true``): its cells, each crossed in Δt. ``top``:
+    ``"fixed"`` (the block speed imposed), ``"free"`` (a constant hook load), ``"drive"`` the hoist's
+    mode (rate: fixed, load: free); ``bit``: ``"free"`` (off bottom, or a constant WOB) or
+    ``"fixed"``."""
+    ax = getattr(p, "axial", None)
+    if ax is None:
+        raise ConfigError("motion", "'axial' needs dynamics.method = 'characteristics' with dynamics.axial = true")
+    if top == "drive":
+        top = "fixed" if ax.hoist == "rate" else "free"
+    Z = np.asarray(ax.impedance, dtype=float)
+    return wave_frequencies(np.full(Z.size, float(p.time_step)), Z, top=top, bit=bit, n=n)
+
+
 def _wave_modes(p, top, bit, n):
     """The wave solver's modes: cell by cell (each cell crossed in Δt; ``wave_frequencies``)."""
     Z = np.ravel(p.impedance)
@@ -120,7 +134,8 @@ def _wave_modes(p, top, bit, n):
 def natural_frequencies(config, n=3, top="fixed", bit="free", motion="torsional"):
     """The lowest ``n`` natural frequencies (Hz) of a config's string, ascending (numpy array).
 
-    ``motion``: ``"torsional"`` (``"axial"``: the axial model is not built yet, docs/waves.md).
+    ``motion``: ``"torsional"`` or ``"axial"`` (the wave solver's axial string, ``dynamics.axial =
+    true``: its cells each crossed in the common step, ``top`` fixed = the block speed imposed).
     With ``dynamics.method = "characteristics"`` the modes of the wave solver's string (continuous
     sections, each crossed in a whole number of its time steps: :func:`wave_frequencies`).
     ``top="fixed"`` is ideal speed control; ``"free"`` a free top-drive inertia; ``"drive"`` the top
@@ -134,8 +149,6 @@ def natural_frequencies(config, n=3, top="fixed", bit="free", motion="torsional"
     cfg = load_config(config)
     if motion not in ("torsional", "axial"):
         raise ConfigError("motion", f"must be 'torsional' or 'axial', got {motion!r}")
-    if motion == "axial":
-        raise ConfigError("motion", "'axial': the axial–torsional string is not built yet (docs/waves.md)")
     if top not in TOPS:
         raise ConfigError("top", f"must be one of {', '.join(TOPS)}, got {top!r}")
     if bit not in BITS:
@@ -143,6 +156,8 @@ def natural_frequencies(config, n=3, top="fixed", bit="free", motion="torsional"
     if not (isinstance(n, (int, np.integer)) and n >= 1):
         raise ConfigError("n", f"must be a whole number of at least 1, got {n!r}")
     p = cfg.params
+    if motion == "axial":
+        return _axial_modes(p, top, bit, n)
     top = _resolve_top(p, top)
     if cfg.model == "drill_string":
         if top != "fixed" and not np.isfinite(p.top_inertia):

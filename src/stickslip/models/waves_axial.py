@@ -40,34 +40,38 @@ NSC = 6  # scalars per output row: bit torque, surface torque, stuck, bit axial 
 
 
 @njit(cache=True, inline="always", error_model="numpy")
-def contact2d(ra, Ma, ru, Mu, Fs, Fk, mode, m):
+def contact2d(ra, Ma, ru, Mu, Fs, Fk, mode, s):
     """The 2-D set-valued contact ``diag(Ma, Mu) u + F ∋ r`` (u = (v, ω r)): stuck while
-    ``|r| ≤ F_s`` (``F_k`` once slipping), else ``F = F_k u/|u|``, i.e. ``u_k = r_k m/(M_k m + 1)``
-    with ``m = |u|/F_k`` the root of ``Σ r_k²/(M_k m + 1)² = F_k²`` (decreasing and convex in m:
-    Newton from the left, warm-started from the last step's m). Returns ``(v, u, mode, m)``."""
+    ``|r| ≤ F_s`` (``F_k`` once slipping), else ``F = F_k u/|u|``, i.e. ``u_k = r_k s/(M_k s + F_k)``
+    with the slip speed ``s = |u|`` the root of ``Q(s) = Σ r_k²/(M_k s + F_k)² = 1``, found by Newton
+    on ``Q^(−1/2) − 1`` (linear in s for equal masses: the closed form ``s = (|r| − F_k)/M``), from the
+    last step's s or the closed form with the mean mass. Returns ``(v, u, mode, s)``."""
     r2 = ra * ra + ru * ru
     lim = Fk if mode != 0 else Fs
     if r2 <= lim * lim:
-        return 0.0, 0.0, 0, m
+        return 0.0, 0.0, 0, 0.0
     if Fk <= 0.0:
-        return ra / Ma, ru / Mu, 1, m
-    F2 = Fk * Fk
-    if m > 0.0:
-        pa, pu = 1.0 / (Ma * m + 1.0), 1.0 / (Mu * m + 1.0)
-        if ra * ra * pa * pa + ru * ru * pu * pu - F2 < 0.0:
-            m = 0.0
-    else:
-        m = 0.0
-    for _ in range(60):
-        pa, pu = 1.0 / (Ma * m + 1.0), 1.0 / (Mu * m + 1.0)
-        ga, gu = ra * pa, ru * pu
-        G = ga * ga + gu * gu - F2
-        dG = -2.0 * (ga * ga * Ma * pa + gu * gu * Mu * pu)
-        step = G / dG
-        m -= step
-        if -step <= 1e-15 * m:
+        return ra / Ma, ru / Mu, 1, 0.0
+    if not s > 0.0:
+        s = (math.sqrt(r2) - Fk) * r2 / (ra * ra * Ma + ru * ru * Mu)
+    # Q^(−1/2) − 1 = D/√N − 1 with N = r_a² d_u² + r_u² d_a², D = d_a d_u (d_k = M_k s + F_k): its
+    # Newton step (D − √N) N / (D' N − ½ D N') costs one square root and one division
+    ra2, ru2 = ra * ra, ru * ru
+    for _ in range(40):
+        da, du = Ma * s + Fk, Mu * s + Fk
+        N = ra2 * du * du + ru2 * da * da
+        D = da * du
+        dN = 2.0 * (ra2 * du * Mu + ru2 * da * Ma)
+        dD = Ma * du + Mu * da
+        step = (D - math.sqrt(N)) * N / (dD * N - 0.5 * D * dN)
+        if step >= s:
+            step = 0.5 * s
+        s -= step
+        if abs(step) <= 1e-7 * s:  # quadratic: what is left is ~1e-14 s
             break
-    return ra * m / (Ma * m + 1.0), ru * m / (Mu * m + 1.0), 1, m
+    da, du = Ma * s + Fk, Mu * s + Fk
+    q = s / (da * du)
+    return ra * du * q, ru * da * q, 1, s
 
 
 @njit(cache=True, error_model="numpy")
@@ -149,55 +153,31 @@ def _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit, va
 
 @njit(cache=True, error_model="numpy")
 def _mix(pb, ps, nb, ns, out, osc, j, f):
-    g = 1.0 - f
-    for k in range(pb.shape[0]):
+    for k in range(pb.shape[0]):  # p + f (n − p): exactly p where nothing changed
         for i in range(pb.shape[1]):
-            out[j, k, i] = g * pb[k, i] + f * nb[k, i]
+            out[j, k, i] = pb[k, i] + f * (nb[k, i] - pb[k, i])
     for k in range(ps.shape[1]):
-        osc[j, k] = g * ps[0, k] + f * ns[0, k]
+        osc[j, k] = ps[0, k] + f * (ns[0, k] - ps[0, k])
     osc[j, 2] = ps[0, 2] if f < 0.5 else ns[0, 2]
 
 
 @njit(cache=True, error_model="numpy")
-def _guests(j, ra, Ma, carry, a, b, w, th, mode, mus, Z, d, fs, fk, first, count, lo, frac, Fd, S_t, rad, k2, k1,
-            k0, ig0, dt):
-    """The torsional guests of axial node j, in order (the torsional carry passed on): each its
-    2-D contact (or none), its torsional emissions. Returns (v of the host, carry)."""
-    cnt = count[j]
-    if cnt == 0:
-        return ra / Ma, carry
-    s = 1.0 / cnt
-    vj = 0.0
-    for i in range(first[j], first[j] + cnt):
-        A = carry
-        B = b[i]
-        wo = w[i]
+def run_axial(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va, Fd,
+              S_t, first, count, lo, frac, rad, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut, hook0, T0,
+              t_out, out, osc):
+    iMt, Mu, ir = np.zeros(Z.size + 1), np.zeros(Z.size + 1), np.zeros(Z.size + 1)
+    for i in range(1, Z.size):
         Mt = Z[i - 1] + Z[i] + d[i]
-        if fs[i] > 0.0 or fk[i] > 0.0:
-            q, f = lo[i], frac[i]
-            T = S_t[i] + (1.0 - f) * Fd[q] + f * Fd[q + 1]
-            g = math.sqrt(max(k2[i] * T * T + 2.0 * k1[i] * T + k0[i], 0.0)) * ig0[i]
-            r = rad[i]
-            vi, ui, mi, m = contact2d(s * ra, s * Ma, (A - B) / r, Mt / (r * r), fs[i] * g, fk[i] * g, mode[i], mus[i])
-            mode[i] = mi
-            mus[i] = m
-            wi = ui / r
-        else:
-            vi = ra / Ma
-            wi = (A - B) / Mt
-        vj += s * vi
-        w[i] = wi
-        th[i] += 0.5 * dt * (wo + wi)
-        carry = a[i]
-        a[i] = B + 2.0 * Z[i] * wi
-        b[i - 1] = A - 2.0 * Z[i - 1] * wi
-    return vj, carry
+        iMt[i], Mu[i], ir[i] = 1.0 / Mt, Mt / (rad[i] * rad[i]), 1.0 / rad[i]
+    return _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va,
+                  Fd, S_t, first, count, lo, frac, iMt, Mu, ir, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut,
+                  hook0, T0, t_out, out, osc)
 
 
 @njit(cache=True, error_model="numpy")
-def run_axial(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va, Fd,
-              S_t, first, count, lo, frac, rad, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut, hook0, t_out,
-              out, osc):
+def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va, Fd,
+           S_t, first, count, lo, frac, iMt, Mu, ir, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut, hook0, T0,
+           t_out, out, osc):
     """March ``nsteps`` common steps of both waves from the state (torsional as :func:`waves.run`;
     axial: ``aa``/``ba`` the deviation invariants in flight, cell j's down-going one arriving at
     node j+1, its up-going one at node j; ``va`` the node speeds, ``Fd`` the node tensions' deviation
@@ -219,7 +199,7 @@ def run_axial(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, 
     wset = td.speed(P, ms.TD0)
     ws_bit, wd_bit = P[ms.WS_BIT], P[ms.WD_BIT]
     W = Wbit if not cutting else -(aa[M - 1] + Za[M - 1] * va[M])
-    T_bit = 0.0
+    T_bit = T0  # the cutting bit's torque at the start
     jo = 0
     while jo < nout and t_out[jo] <= 0.0:
         _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, va, Fd, S_t, lo, frac, T_bit,
@@ -260,8 +240,39 @@ def run_axial(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, 
             Aa = carry_a
             Ba = ba[j]
             Ma = Za[j - 1] + Za[j] + da[j]
-            vj, carry = _guests(j, Ba - Aa, Ma, carry, a, b, w, th, mode, mus, Z, d, fs, fk, first, count, lo, frac,
-                                Fd, S_t, rad, k2, k1, k0, ig0, dt)
+            # its torsional guests, in order (the torsional carry passed on), written out here: a
+            # call with this many arrays costs more in reference counting than the node's update
+            ra = Ba - Aa
+            cnt = count[j]
+            if cnt == 0:
+                vj = ra / Ma
+            else:
+                sw = 1.0 / cnt
+                sa, sM, vfree = sw * ra, sw * Ma, ra / Ma
+                vj = 0.0
+                for i in range(first[j], first[j] + cnt):
+                    A = carry
+                    B = b[i]
+                    wo = w[i]
+                    if fk[i] > 0.0 or fs[i] > 0.0:
+                        g = 1.0
+                        if k2[i] != 0.0 or k1[i] != 0.0:  # F_N at the live tension (curved hole)
+                            q, f = lo[i], frac[i]
+                            T = S_t[i] + (1.0 - f) * Fd[q] + f * Fd[q + 1]
+                            g = math.sqrt(max(k2[i] * T * T + 2.0 * k1[i] * T + k0[i], 0.0)) * ig0[i]
+                        vi, ui, mi, sl = contact2d(sa, sM, (A - B) * ir[i], Mu[i], fs[i] * g, fk[i] * g, mode[i], mus[i])
+                        mode[i] = mi
+                        mus[i] = sl
+                        wi = ui * ir[i]
+                    else:
+                        vi = vfree
+                        wi = (A - B) * iMt[i]
+                    vj += sw * vi
+                    w[i] = wi
+                    th[i] += 0.5 * dt * (wo + wi)
+                    carry = a[i]
+                    a[i] = B + 2.0 * Z[i] * wi
+                    b[i - 1] = A - 2.0 * Z[i - 1] * wi
             va[j] = vj
             Fd[j] = 0.5 * (Aa + Za[j - 1] * vj + Ba - Za[j] * vj)
             carry_a = aa[j]

@@ -70,9 +70,10 @@ def initial_axial(cfg, p, P, tw, tT):
         va[0] = ax.rate
         Fd[0] = -ax.impedance[0] * ax.rate
         aa[0] = 2.0 * Fd[0]
+    T0 = 0.0
     if cfg.get("simulation.initial") == "equilibrium":
-        _equilibrium(cfg, p, P, tw, tT, Z, d, fk, ig0, (a, b, w, mode, yt, aa, ba, va, Fd, mus))
-    return a, b, w, th, mode, yt, aa, ba, va, Fd, mus
+        T0 = _equilibrium(cfg, p, P, tw, tT, Z, d, fk, ig0, (a, b, w, mode, yt, aa, ba, va, Fd, mus))
+    return a, b, w, th, mode, yt, aa, ba, va, Fd, mus, T0
 
 
 def M_TD():
@@ -119,6 +120,7 @@ def _equilibrium(cfg, p, P, tw, tT, Z, d, fk, ig0, state):
     yt[0] = Om
     top = tau + P[ms.C_TOP] * Om
     td.fill_steady(P, ms.TD0, yt, 1, Om, a[0] - Z[0] * Om, top, M_TD())
+    return Tb
 
 
 def march_axial(p, P, tw, tT, state, t_out, t_end):
@@ -129,7 +131,7 @@ def march_axial(p, P, tw, tT, state, t_out, t_end):
     ax = p.axial
     Z, d, _, _ = _arrays(p)
     fs, fk, ig0, cut = axial_arrays(p)
-    a, b, w, th, mode, yt, aa, ba, va, Fd, mus = state
+    a, b, w, th, mode, yt, aa, ba, va, Fd, mus, T0 = state
     n = Z.size
     dt = float(p.time_step)
     nsteps = int(math.ceil(t_end / dt * (1 - 1e-12)))
@@ -141,5 +143,5 @@ def march_axial(p, P, tw, tT, state, t_out, t_end):
     run_axial(P, tw, tT, Z, d, fs, fk, Jt, float(p.bit_inertia), dt, nsteps, p.top_mode == "speed", a, b, w, th, mode,
               yt, ax.impedance, ax.damping, aa, ba, va, Fd, ax.static_t, ax.first, ax.count, ax.lo, ax.frac,
               ax.radius, ax.k2, ax.k1, ax.k0, ig0, mus, ax.hoist == "rate", float(ax.rate), Ftop, float(ax.wob), cut,
-              hook0, np.ascontiguousarray(t_out, dtype=float), out, osc)
+              hook0, float(T0), np.ascontiguousarray(t_out, dtype=float), out, osc)
     return out, osc
