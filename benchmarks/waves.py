@@ -6,8 +6,8 @@
   500 cells (and 100, 1000): wall time (warm numba cache, best of 3), real-time ratio, ns per cell
   per step;
 * a 3 000 m string (2 800 m of 5-in drill pipe, 200 m of collars, the well's drive and contact
-  coefficients over a 60° hold) at 10 m and 5 m cells, torsional (the axial wave is not built:
-  docs/waves.md);
+  coefficients over a 60° hold) at 10 m and 5 m cells, torsional, and axial + torsional (the block
+  lowered at 30 m/h, the 2-D wall contact at every node; cells: torsional + axial);
 * in the same run, the plain scipy ``solve_ivp`` loop (BDF, sparse Jacobian, rtol 1e-6) on the
   lumped 100-element well (benchmarks/multi_section.py's equations), its real-time ratio;
 * ``--spread K``: the 500-cell well's perturbed runs (the top node starting at k nrad/s, k = 1 … K)
@@ -49,18 +49,39 @@ def well(n=None, length=None):
     return ss.load_config(d)
 
 
-def long_string(h):
-    """3 000 m: 2 800 m of 5-in drill pipe and 200 m of 6.75-in collars, 60° hold below 1 000 m."""
+def long_string(h, axial=False):
+    """3 000 m: 2 800 m of 5-in drill pipe and 200 m of 6.75-in collars, 60° hold below 1 000 m
+    (``axial``: and the axial wave, the block lowered at 30 m/h, the bit on its WOB)."""
     d = ss.load_config(WELL).to_dict()
     d["section"] = [dict(name="drill pipe", length="2800 m", outer_diameter="127 mm", inner_diameter="108.6 mm",
                          shear_modulus="80 GPa", density="7850 kg/m^3"),
                     dict(name="collars", length="200 m", outer_diameter="171.5 mm", inner_diameter="71.4 mm",
                          shear_modulus="80 GPa", density="7850 kg/m^3")]
     d["contact"]["survey"] = [["0 m", "0 deg"], ["1000 m", "0 deg"], ["1600 m", "60 deg"], ["3000 m", "60 deg"]]
-    d["dynamics"] = {"method": "characteristics"}
+    d["dynamics"] = {"method": "characteristics", **({"axial": True} if axial else {})}
+    if axial:
+        d["hoist"] = {"mode": "rate", "rate": "30 m/h"}
     d["discretization"] = {"element_length": f"{h} m"}
     d["simulation"].update(duration=DURATION, output_step=OUT_DT)
     return ss.load_config(d)
+
+
+def timed_axial(cfg, repeats=3):
+    """(best wall time (s), steps, torsional + axial cells) of an axial–torsional run from rest."""
+    from stickslip.models import waves_axial_run as war
+
+    p = cfg.params
+    P, tw, tT = ms.pack(p, 1)
+    P = np.ascontiguousarray(P[0])
+    t = np.arange(0.0, DURATION + 1e-9, OUT_DT)
+    best, cpu = np.inf, np.inf
+    for _ in range(repeats):
+        state = war.initial_axial(cfg, p, P, tw, tT)
+        t0, c0 = time.perf_counter(), time.process_time()
+        war.march_axial(p, P, tw, tT, state, t, DURATION)
+        best, cpu = min(best, time.perf_counter() - t0), min(cpu, time.process_time() - c0)
+    timed.cpu = cpu
+    return best, int(np.ceil(DURATION / p.time_step * (1 - 1e-12))), int(p.elements) + int(p.axial.cells)
 
 
 def timed(cfg, repeats=3, top_speed=0.0):
@@ -83,7 +104,10 @@ def timed(cfg, repeats=3, top_speed=0.0):
 
 
 def row(name, cfg):
-    dt, steps, cells, _ = timed(cfg)
+    if cfg.params.axial is not None:
+        dt, steps, cells = timed_axial(cfg)
+    else:
+        dt, steps, cells, _ = timed(cfg)
     cpu = timed.cpu
     ns = cpu / (steps * (cells + 1)) * 1e9
     print(f"{name:44s} {cells:5d} cells  Δt {cfg.params.time_step * 1e3:6.3f} ms  wall {dt * 1e3:7.1f} ms "
@@ -136,6 +160,9 @@ def main(argv=None):
         r[f"well {n}"] = row(f"Aarsnes–Shor well, torsional, {n} cells", well(n))
     for h in (10, 5):
         r[f"3000 m {h}"] = row(f"3000 m string, torsional, {h} m cells", long_string(h))
+    timed_axial(long_string(10, axial=True), repeats=1)  # compile (or load the cache)
+    for h in (10, 5):
+        r[f"3000 m {h} axial"] = row(f"3000 m string, axial + torsional, {h} m", long_string(h, axial=True))
     if not args.no_scipy:
         s = scipy_ratio(args.scipy_duration)
         for k, v in r.items():

@@ -28,8 +28,10 @@ def axial(cfg=None, hoist=None, **over):
 
 
 def uniform(**over):
+    """The uniform pipe on 129 torsional cells: 80 axial cells then cross it in 3e-5 of L/c_a."""
     cfg = axial(**over)
     cfg["section"] = [dict(PIPE)]
+    cfg["discretization"] = {"elements": 129}
     return cfg
 
 

@@ -225,12 +225,12 @@ def wave_cells(cfg, lengths, speeds, axial_speeds=None):
 
 
 def _joint_cells(cfg, tau, tau_a, n0):
-    """Both waves one cell per common step (``dynamics.axial``): the N in [N0, 1.5 N0] (exactly N0
+    """Both waves one cell per common step (``dynamics.axial``): the N in [N0, 1.25 N0] (exactly N0
     when ``elements`` is given) whose Δt = Σ τ_s / N leaves the smallest relative error in any
-    section's torsional or axial travel time, and in the axial total (the torsional total is exact).
+    section's torsional or axial travel time and in the axial total (the torsional total is exact).
     Returns (torsional cells, Δt, axial cells) per section."""
     best = None
-    last = n0 if cfg.has("discretization.elements") else n0 + max(1, n0 // 2)
+    last = n0 if cfg.has("discretization.elements") else n0 + max(1, n0 // 4)
     for N in range(n0, last + 1):
         dt = tau.sum() / N
         n = _rounded(tau, dt, N)

@@ -52,6 +52,10 @@ def contact2d(ra, Ma, ru, Mu, Fs, Fk, mode, s):
         return 0.0, 0.0, 0, 0.0
     if Fk <= 0.0:
         return ra / Ma, ru / Mu, 1, 0.0
+    if ra == 0.0 or ru == 0.0:  # sliding along one axis: the 1-D closed form
+        if ra == 0.0:
+            return 0.0, math.copysign(math.sqrt(r2) - Fk, ru) / Mu, 1, 0.0
+        return math.copysign(math.sqrt(r2) - Fk, ra) / Ma, 0.0, 1, 0.0
     if not s > 0.0:
         s = (math.sqrt(r2) - Fk) * r2 / (ra * ra * Ma + ru * ru * Mu)
     # Q^(−1/2) − 1 = D/√N − 1 with N = r_a² d_u² + r_u² d_a², D = d_a d_u (d_k = M_k s + F_k): its
