@@ -61,7 +61,7 @@ def test_axial_first_mode_is_c_over_4L_in_a_run_and_in_the_modes():
     fa = ss.natural_frequencies(cfg, n=3, motion="axial")
     assert fa == pytest.approx(f1 * np.array([1, 3, 5]), rel=2e-4)
     assert ss.natural_frequencies(cfg, n=3, motion="axial", top="drive") == pytest.approx(fa, rel=1e-12)
-    cfg["simulation"] = {"duration": 20.5 / f1, "output_step": "0.5 ms"}
+    cfg["simulation"] = {"duration": 20.5 / f1, "output_step": ss.load_config(cfg).params.time_step}
     ds = ss.simulate(cfg)
     t, v = ds.time.values, ds.bit_axial_speed.values - 0.1  # a square wave of ±V about V
     up = np.flatnonzero((v[:-1] < 0) & (v[1:] >= 0))

@@ -11,19 +11,24 @@ __all__ = ["plot_depth_time"]
 
 
 def plot_depth_time(ds, *, variable="string_speed", window=None):
-    """Colour map of ``string_speed`` (rpm) or ``string_torque`` (kN·m) over time (x) and measured
-    depth (y, downwards): the whole run (or ``window``), and beside it its first five travel times
-    Σ L/c, where the wave from the top runs down and back along the dashed line; returns the figure."""
+    """Colour map of ``string_speed`` (rpm), ``string_torque`` (kN·m), or of an axial run's
+    ``axial_speed`` (m/s) or ``tension`` (kN) over time (x) and measured depth (y, downwards): the
+    whole run (or ``window``), and beside it its first five travel times Σ L/c (the axial wave's
+    for the axial variables), where the wave from the top runs down and back along the dashed line;
+    returns the figure."""
     import matplotlib.pyplot as plt
 
-    if variable not in ("string_speed", "string_torque"):
-        raise ValueError(f"variable must be string_speed or string_torque, got {variable!r}")
-    tw = float(ds.attrs.get("wave_time") or 0.0)
+    units = {"string_speed": (RPM, "speed (rpm)"), "string_torque": (1e-3, "torque (kN·m)"),
+             "axial_speed": (1.0, "axial speed (m/s)"), "tension": (1e-3, "tension (kN)")}
+    if variable not in units:
+        raise ValueError(f"variable must be one of {', '.join(units)}, got {variable!r}")
+    axial = variable in ("axial_speed", "tension")
+    tw = float(ds.attrs.get("axial_wave_time" if axial else "wave_time") or 0.0)
     t0 = float(ds.time.values[0])
     zoom = tw > 0 and float(ds.time.values[-1]) - t0 > 10 * tw
     fig, axes = plt.subplots(1, 2 if zoom else 1, figsize=(12 if zoom else 9, 4.5), constrained_layout=True,
                              squeeze=False, gridspec_kw={"width_ratios": [2, 1]} if zoom else None)
-    scale, label = (RPM, "speed (rpm)") if variable == "string_speed" else (1e-3, "torque (kN·m)")
+    scale, label = units[variable]
     spans = [window] + ([(t0, t0 + 5 * tw)] if zoom else [])
     whole = (ds if window is None else ds.sel(time=slice(*window)))[variable].values * scale
     lim = dict(vmin=float(np.nanmin(whole)), vmax=float(np.nanmax(whole)))
@@ -40,7 +45,7 @@ def plot_depth_time(ds, *, variable="string_speed", window=None):
                     label=f"Σ L/c = {tw:.3g} s, down and back")
             ax.legend(loc="lower right", fontsize=8)
     fig.colorbar(mesh, ax=axes[0].tolist(), label=label)
-    name = label.split(" ")[0]
+    name = label.rsplit(" ", 1)[0]
     axes[0, 0].set_title(f"{name} along the string ({ds.attrs.get('elements', '?')} elements)")
     if zoom:
         axes[0, 1].set_title(f"the first {5 * tw:.2g} s: the wave from the top")
