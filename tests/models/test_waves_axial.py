@@ -227,3 +227,16 @@ def test_cutting_needs_the_axial_wave():
     d["dynamics"] = {"method": "characteristics"}
     with pytest.raises(ss.ConfigError, match="^friction.law: 'cutting' needs dynamics.axial = true"):
         ss.simulate(d)
+
+
+def test_cli_refuses_both_hoist_keys_with_status_2(tmp_path, capsys):
+    import tomli_w
+
+    from stickslip.cli import main
+
+    d = axial(hoist={"mode": "rate", "rate": "30 m/h", "load": "500 kN"})
+    path = tmp_path / "both.toml"
+    path.write_text(tomli_w.dumps(d))
+    assert main(["simulate", str(path)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert "hoist.load" in err and len(err.splitlines()) == 1
