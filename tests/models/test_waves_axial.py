@@ -240,3 +240,19 @@ def test_cli_refuses_both_hoist_keys_with_status_2(tmp_path, capsys):
     assert main(["simulate", str(path)]) == 2
     err = capsys.readouterr().err.strip()
     assert "hoist.load" in err and len(err.splitlines()) == 1
+
+
+def test_the_load_hoist_holds_the_hook_load_and_frees_the_top():
+    """``hoist.mode = "load"``: the hook load is exactly the set load at every output, a load 10 kN
+    under the hanging weight starts the top down at 10 kN/Z_a, and the axial modes are those of a
+    free top (free–free: n c_a/2L, through top = "drive")."""
+    cfg = uniform(bit={"radius": "0.108 m", "wob": 0.0})
+    p = ss.load_config(cfg).params
+    S0, Za, dt = float(p.axial.static[0]), float(p.axial.impedance[0]), p.time_step
+    cfg["hoist"] = {"mode": "load", "load": f"{S0 - 1e4} N"}
+    cfg["simulation"] = {"duration": 0.5 * L / C_A, "output_step": dt}
+    ds = ss.simulate(cfg)
+    assert np.all(ds.hookload.values == pytest.approx(S0 - 1e4, rel=1e-12))
+    assert float(ds.axial_speed[0, 0]) == pytest.approx(1e4 / Za, rel=1e-12)
+    fa = ss.natural_frequencies(cfg, n=3, motion="axial", top="drive")
+    assert fa == pytest.approx(C_A / (2 * L) * np.array([1, 2, 3]), rel=2e-4)

@@ -70,6 +70,10 @@ def initial_axial(cfg, p, P, tw, tT):
         va[0] = ax.rate
         Fd[0] = -ax.impedance[0] * ax.rate
         aa[0] = 2.0 * Fd[0]
+    else:  # the hook load held from t = 0
+        Fd[0] = ax.load - float(ax.static[0])
+        va[0] = -Fd[0] / ax.impedance[0]
+        aa[0] = 2.0 * Fd[0]
     T0 = 0.0
     if cfg.get("simulation.initial") == "equilibrium":
         T0 = _equilibrium(cfg, p, P, tw, tT, Z, d, fk, ig0, (a, b, w, mode, yt, aa, ba, va, Fd, mus))
