@@ -29,6 +29,7 @@ ST_FAIL_NONFINITE = 4
 ST_RUNAWAY = 5
 ST_NO_EQUILIBRIUM = 6
 ST_ZENO = 7
+ST_FAIL_HISTORY = 8
 STATUS = (
     (ST_CONVERGED, "converged", "the steady state was reached and verified"),
     (ST_NOT_CONVERGED, "not converged", "no steady state recognised within the simulated time"),
@@ -41,6 +42,8 @@ STATUS = (
      "an equilibrium start was asked for where there is none"),
     (ST_ZENO, "failed: Zeno (switches accumulate)",
      "the contacts' switches accumulate at an instant (infinitely many in finite time): the run stops there"),
+    (ST_FAIL_HISTORY, "failed: the delay reached further back than the history holds",
+     "a model with memory looked up a past older than the engine's stored history"),
 )
 
 # ---- status of a flow to a section (the engine's ``flow``, FL_STATUS)

@@ -57,7 +57,7 @@ from numba import njit
 from stickslip._kernel.codes import (
     AUTO, FL_FAILED, FL_NO_RETURN, FL_REACHED, FL_ZENO, FRICTION, GAP, RG_OSCILLATING, RG_STEADY,
     RG_STICK_SLIP, RG_STUCK, RG_UNKNOWN, ST_CONVERGED, ST_FAIL_NONFINITE, ST_FAIL_STEP, ST_FAIL_STEPS,
-    ST_NO_EQUILIBRIUM, ST_NOT_CONVERGED, ST_RUNAWAY, ST_ZENO, STUCK,
+    ST_FAIL_HISTORY, ST_NO_EQUILIBRIUM, ST_NOT_CONVERGED, ST_RUNAWAY, ST_ZENO, STUCK,
 )
 from stickslip._kernel.linalg import solve_in_place as _solve_in_place
 from stickslip._kernel.layout import (
@@ -66,34 +66,12 @@ from stickslip._kernel.layout import (
     R_TSTEADY, R_Y,
 )
 
-# Dormand–Prince 5(4) (Hairer, Nørsett & Wanner, Solving ODEs I, table 5.2)
-A21 = 1.0 / 5.0
-A31, A32 = 3.0 / 40.0, 9.0 / 40.0
-A41, A42, A43 = 44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0
-A51, A52, A53, A54 = 19372.0 / 6561.0, -25360.0 / 2187.0, 64448.0 / 6561.0, -212.0 / 729.0
-A61, A62, A63, A64, A65 = 9017.0 / 3168.0, -355.0 / 33.0, 46732.0 / 5247.0, 49.0 / 176.0, -5103.0 / 18656.0
-B1, B3, B4, B5, B6 = 35.0 / 384.0, 500.0 / 1113.0, 125.0 / 192.0, -2187.0 / 6784.0, 11.0 / 84.0
-TABLEAU = np.array([  # rows 1-5: the stages' A; row 6: the solution's B (the last stage, FSAL)
-    [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [A21, 0.0, 0.0, 0.0, 0.0, 0.0],
-    [A31, A32, 0.0, 0.0, 0.0, 0.0],
-    [A41, A42, A43, 0.0, 0.0, 0.0],
-    [A51, A52, A53, A54, 0.0, 0.0],
-    [A61, A62, A63, A64, A65, 0.0],
-    [B1, 0.0, B3, B4, B5, B6],
-])
-E1, E3, E4, E5, E6, E7 = (-71.0 / 57600.0, 71.0 / 16695.0, -71.0 / 1920.0, 17253.0 / 339200.0,
-                          -22.0 / 525.0, 1.0 / 40.0)
-# quartic dense output (Shampine 1986, as in scipy's RK45): y(θ) = y0 + h Σ_j K_j Σ_k DP[j,k] θ^(k+1)
-DP = np.array([
-    [1.0, -8048581381.0 / 2820520608.0, 8663915743.0 / 2820520608.0, -12715105075.0 / 11282082432.0],
-    [0.0, 0.0, 0.0, 0.0],
-    [0.0, 131558114200.0 / 32700410799.0, -68118460800.0 / 10900136933.0, 87487479700.0 / 32700410799.0],
-    [0.0, -1754552775.0 / 470086768.0, 14199869525.0 / 1410260304.0, -10690763975.0 / 1880347072.0],
-    [0.0, 127303824393.0 / 49829197408.0, -318862633887.0 / 49829197408.0, 701980252875.0 / 199316789632.0],
-    [0.0, -282668133.0 / 205662961.0, 2019193451.0 / 616988883.0, -1453857185.0 / 822651844.0],
-    [0.0, 40617522.0 / 29380423.0, -110615467.0 / 29380423.0, 69997945.0 / 29380423.0],
-])
+from stickslip._kernel.dp5 import DP, E1, E3, E4, E5, E6, E7, TABLEAU  # Dormand–Prince 5(4)
+from stickslip._kernel.history import CAP as HIST_CAP, CAP_BP as HIST_CAP_BP, CAP_LOG as HIST_CAP_LOG
+from stickslip._kernel.history import (
+    HM_IBP, HM_LAG, HM_LAGMIN, HM_NBP, HM_STATUS, HR_META, HS_OK, bp_next, bp_push, hist_eval, hist_push,
+    hist_solve, last_end, log_event, new_history,
+)
 
 NB = 16  # Poincaré section ring buffer
 MAXLAG = 6  # longest period (in returns to the section) recognised
@@ -141,18 +119,24 @@ def _step(P, tw, tT, M, H, t, y, h, K, yt, ynew):
             for r in range(s):
                 acc += TABLEAU[s, r] * K[r, i]
             yt[i] = y[i] + h * acc
+        if NHIST > 0:
+            _mem(P, H, t + NODES[s] * h, yt)
         rhs(P, tw, tT, M, H, t + NODES[s] * h, yt, K, s)
     for i in range(NS):
         acc = 0.0
         for r in range(6):
             acc += TABLEAU[6, r] * K[r, i]
         ynew[i] = y[i] + h * acc
+    if NHIST > 0:
+        _mem(P, H, t + h, ynew)
     rhs(P, tw, tT, M, H, t + h, ynew, K, ROW6)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
 def _rhs(P, tw, tT, M, H, t, y, D, j):
     """The model's right-hand side, for every call but the integrator's stages (one compiled copy)."""
+    if NHIST > 0:
+        _mem(P, H, t, y)
     rhs(P, tw, tT, M, H, t, y, D, j)
 
 
@@ -161,7 +145,10 @@ def _error_norm(y, ynew, K, h, rtol, sc):
     s = 0.0
     for i in range(NS):
         e = h * (E1 * K[0, i] + E3 * K[2, i] + E4 * K[3, i] + E5 * K[4, i] + E6 * K[5, i] + E7 * K[6, i])
-        d = rtol * max(abs(y[i]), abs(ynew[i]), sc[i])
+        if ABSOLUTE_ERROR > 0:
+            d = rtol * sc[i]  # against the scale alone (states that grow: positions, angles)
+        else:
+            d = rtol * max(abs(y[i]), abs(ynew[i]), sc[i])
         s += (e / d) ** 2
     return math.sqrt(s / NORM_STATES)
 
@@ -197,6 +184,8 @@ def _attempt(P, tw, tT, M, H, t, y, h, t_end, K, yt, ynew, rtol, sc, nsteps, max
         if h <= 1e-14 * max(1.0, t):
             return ST_FAIL_STEP, h, h, 0.0
         hh = min(h, t_end - t)
+        if NHIST > 0:  # a step at most half the lag: every delayed argument lies in the stored past
+            hh = min(hh, 0.5 * H[HR_META, HM_LAG])
         _step(P, tw, tT, M, H, t, y, hh, K, yt, ynew)
         err = _error_norm(y, ynew, K, hh, rtol, sc)
         if not math.isfinite(err):
@@ -221,9 +210,98 @@ def _next_h(hh, err):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def _accepted(P, H, t, h, y, K):
     """Every piece of trajectory the run keeps passes here before the state moves on: the step from
-    (t, y) of size h, its stages K (full steps and the steps recomputed to an event alike). The hook
-    of the engine's memory (the dense output of the past, for delay equations); nothing yet."""
-    pass
+    (t, y) of size h, its stages K (full steps and the steps recomputed to an event alike): a model
+    with memory stores the step's interpolant, and the lag at its end (a model without compiles
+    nothing here)."""
+    if NHIST > 0:
+        if h > 0.0:
+            hist_push(H, t, h, y, K)
+            _lag_update(P, H, t + h, last_end(H, NS, LAG_STATE) if LAG_STATE >= 0 else 0.0)
+
+
+# ------------------------------------------------------------------ the memory (models with NHIST > 0)
+# Called only behind ``if NHIST > 0`` — a compile-time constant, so numba prunes the branch before
+# typing: the engine of a model without memory compiles none of this and does no extra work.
+EV_BP = np.int64(4)  # an "event": the delayed argument reaches the next breaking point
+MAXLEVEL = 5  # breaking points are followed up to this order (DP5: smooth enough beyond)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _delayed_time(P, H, t, ylag):
+    """The delayed argument s at time t: ``t − lag_value(P)`` (a constant delay, ``LAG_STATE < 0``),
+    or the latest past time at which the state ``LAG_STATE`` was ``ylag − lag_value(P)`` (``ylag``
+    its value now: a drag bit's angle one blade angle back)."""
+    if LAG_STATE < 0:
+        return t - lag_value(P)
+    return hist_solve(H, NS, LAG_STATE, ylag - lag_value(P))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _mem(P, H, t, y):
+    """The delayed state ``y(s)`` at the point (t, y) into row 0 of the memory, where the model's
+    functions read it."""
+    hist_eval(H, NS, _delayed_time(P, H, t, y[LAG_STATE] if LAG_STATE >= 0 else 0.0))
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _lag_update(P, H, t, ylag):
+    """After an accepted step ending at time t: the lag there (the step limit), the least lag, and
+    the breaking points the delayed argument has passed (at once, e.g. a lag that jumped over a
+    stick)."""
+    s = _delayed_time(P, H, t, ylag)
+    H[HR_META, HM_LAG] = t - s
+    H[HR_META, HM_LAGMIN] = min(H[HR_META, HM_LAGMIN], t - s)
+    while True:
+        tb, lv = bp_next(H)
+        if not tb < s:
+            break
+        H[HR_META, HM_IBP] += 1
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _bp_gap(P, H, t, y):
+    """The next breaking point minus the delayed argument at (t, y): > 0 until it is reached."""
+    tb, lv = bp_next(H)
+    return tb - _delayed_time(P, H, t, y[LAG_STATE] if LAG_STATE >= 0 else 0.0)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _bp_event(P, tw, tT, M, H, t, y, ynew, K, hh, ytmp, dtmp):
+    """θ in (0, 1] where the delayed argument reaches the next breaking point within the step
+    (exactly ``(t_b + τ − t)/h`` for a constant delay; located on the dense output, the lag solved
+    at each trial, for a state-dependent one), or 2."""
+    tb, lv = bp_next(H)
+    if not tb < np.inf:
+        return 2.0
+    if LAG_STATE < 0:
+        th = (tb + lag_value(P) - t) / hh
+        return th if 0.0 < th <= 1.0 else 2.0
+    g0 = _bp_gap(P, H, t, y)
+    g1 = _bp_gap(P, H, t + hh, ynew)
+    if g0 > 0.0 and g1 <= 0.0:
+        return _locate(EV_BP, ZERO, P, tw, tT, M, H, t, y, K, hh, 0.0, g0, 1.0, g1, ytmp, dtmp)
+    return 2.0
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
+def _bp_reached(H, t):
+    """The delayed argument reached the next breaking point at time t: t is one of the next order."""
+    tb, lv = bp_next(H)
+    if lv + 1 < MAXLEVEL:
+        bp_push(H, t, lv + 1)
+    H[HR_META, HM_IBP] += 1
+
+
+@njit(cache=True, error_model="numpy")
+def _memory_start(P, H, y):
+    """A fresh memory: the model's pre-history through the initial state (rows 2–3), the start as a
+    breaking point of order 0 (the pre-history's derivatives jump there), the lag at t = 0."""
+    if H[HR_META, 0] == 0.0 and H[HR_META, HM_NBP] == 0.0:
+        prehistory(P, y, H[2:4])
+        bp_push(H, 0.0, 0)
+    s = _delayed_time(P, H, 0.0, y[LAG_STATE] if LAG_STATE >= 0 else 0.0)
+    H[HR_META, HM_LAG] = -s
+    H[HR_META, HM_LAGMIN] = min(H[HR_META, HM_LAGMIN], -s)
 
 
 # ------------------------------------------------------------------ contacts and their events
@@ -238,6 +316,8 @@ def _hold(P, tw, tT, M, H, t, y, c):
     """What friction contact ``c`` must hold to stay stuck at state y (the others in their modes)."""
     m = M[c]
     M[c] = STUCK
+    if NHIST > 0:
+        _mem(P, H, t, y)
     q = hold(P, tw, tT, M, H, t, y, c)
     M[c] = m
     return q
@@ -247,6 +327,8 @@ def _hold(P, tw, tT, M, H, t, y, c):
 def _guard(kind, c, P, tw, tT, M, H, t, y):
     """The switching function of contact c in its mode at (t, y): the mode holds while it is ≥ 0
     (slip: s·v; stuck: −excess, negated to 'excess' for EV_BREAK, which crosses up; gap: s·g)."""
+    if NHIST > 0:
+        _mem(P, H, t, y)
     if kind == EV_ZERO:
         return (1.0 if M[c] > 0 else -1.0) * y[CONTACT_VAR[c]]
     if kind == EV_BREAK:
@@ -260,6 +342,9 @@ def _event(kind, c, P, tw, tT, M, H, t, y, K, h, th, ytmp, dtmp):
     """An event function at fraction θ of the step (on the dense output): a contact's switching
     function (EV_ZERO, EV_BREAK, EV_GAP) or the observed speed's rate (EV_ACCEL)."""
     _dense(y, K, h, th, ytmp)
+    if NHIST > 0:
+        if kind == EV_BP:
+            return _bp_gap(P, H, t + th * h, ytmp)
     if kind == EV_ACCEL:
         _rhs(P, tw, tT, M, H, t + th * h, ytmp, dtmp, ROW0)
         return dtmp[0, SPEED]
@@ -288,6 +373,11 @@ def _locate(kind, c, P, tw, tT, M, H, t, y, K, h, a, ga, b, gb, ytmp, dtmp):
             side = 1
         if b - a <= 1e-14:
             break
+    if NHIST > 0:
+        # the last point where the mode still holds: where the function jumps (a delayed argument
+        # passing over a stick, a touch-down on the step a stuck blade left), the switch is taken
+        # just before the jump, not just after it
+        return a
     return cc
 
 
@@ -338,10 +428,18 @@ def _first_event(P, tw, tT, M, H, t, y, ynew, K, hh, skip, th, ytmp, dtmp):
     first = 2.0
     cf = ZERO
     for c in range(NC):
-        th[c] = 2.0 if skip[c] else _contact_event(c, P, tw, tT, M, H, t, y, ynew, K, hh, ytmp, dtmp)
+        if skip[c] or not active(P, M, c):
+            th[c] = 2.0
+        else:
+            th[c] = _contact_event(c, P, tw, tT, M, H, t, y, ynew, K, hh, ytmp, dtmp)
         if th[c] < first:
             first = th[c]
             cf = c
+    if NHIST > 0:  # the delayed argument reaching a breaking point: "contact" NC
+        tb = _bp_event(P, tw, tT, M, H, t, y, ynew, K, hh, ytmp, dtmp)
+        if tb < first:
+            first = tb
+            cf = NC
     return first, cf
 
 
@@ -357,12 +455,16 @@ def _friction_switch(P, tw, tT, M, H, t, y, c, D):
     """
     lo, hi = limits(P, c)
     if M[c] == STUCK:
+        if NHIST > 0:
+            _mem(P, H, t, y)
         tq = hold(P, tw, tT, M, H, t, y, c)
         if _excess(tq, lo, hi) <= 0.0:
             _rhs(P, tw, tT, M, H, t, y, D, ROW0)
             eps = 1e-6
             for i in range(NS):
                 D[0, i] = y[i] + eps * D[0, i]
+            if NHIST > 0:
+                _mem(P, H, t + eps, D[0])
             tn = hold(P, tw, tT, M, H, t + eps, D[0], c)
             if lo == -hi:
                 grows = abs(tn) > abs(tq)
@@ -391,6 +493,8 @@ def _contact_mode(P, tw, tT, M, H, t, y, c):
     """Mode of contact c at a state (the others in their modes in ``M``): a friction contact by the
     sign of its variable, or at zero stuck if its law holds; a gap in contact while it is ≥ 0."""
     if CONTACT_KIND[c] == GAP:
+        if NHIST > 0:
+            _mem(P, H, t, y)
         return 1 if gap(P, tw, tT, M, H, t, y, c) >= 0.0 else -1
     v = y[CONTACT_VAR[c]]
     if v > 0.0:
@@ -687,6 +791,8 @@ def _record(P, tw, tT, M, H, t, st, io, out_y, out_o, out_mode):
     """Output row ``io``: the state, the model's outputs and the contacts' modes at time t."""
     for i in range(NS):
         out_y[io, i] = st[i]
+    if NHIST > 0:
+        _mem(P, H, t, st)
     outputs(P, tw, tT, M, H, t, st, out_o, io)
     for c in range(NC):
         out_mode[io, c] = M[c]
@@ -1064,6 +1170,25 @@ def _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, nsec, ba, nb
 # ------------------------------------------------------------------ the integrator
 @njit(cache=True, error_model="numpy")
 def integrate(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res):
+    """Integrate one run from ``y0`` at t = 0 to ``G[G_TEND]`` (or to its steady state, if G[G_STOP]);
+    :func:`integrate_memory` with a fresh memory (none for a model without: ``NHIST = 0``)."""
+    if NHIST > 0:
+        integrate_memory(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res,
+                         new_history(NS, NC, HIST_CAP, HIST_CAP_BP, HIST_CAP_LOG))
+    else:
+        integrate_memory(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res, NO_MEMORY)
+
+
+@njit(cache=True, error_model="numpy")
+def new_memory():
+    """A fresh memory for this model (:mod:`.history`; an empty array for a model without)."""
+    if NHIST > 0:
+        return new_history(NS, NC, HIST_CAP, HIST_CAP_BP, HIST_CAP_LOG)
+    return np.zeros((0, 0))
+
+
+@njit(cache=True, error_model="numpy")
+def integrate_memory(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res, H):
     """Integrate one run from ``y0`` at t = 0 to ``G[G_TEND]`` (or to its steady state, if G[G_STOP]).
 
     Parameters
@@ -1076,6 +1201,10 @@ def integrate(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res):
     out_t : float64[n]  output times (may be empty); out_y (n, NS), out_o (n, NOUT) and out_mode
         (n, NC: each contact's mode) are filled at those times (left untouched beyond an early stop)
     res : float64[NR]  summary, filled on return (the R layout: :mod:`.layout` and this module)
+    H : float64[:, :]  the memory of a model with ``NHIST > 0`` (:func:`new_memory`, or a memory a
+        run left: the run continues its history, its times shifted to end at t = 0 by
+        :func:`stickslip._kernel.history.shift`); the caller reads the history and the event log
+        from it afterwards. Ignored for a model without memory.
     """
     for i in range(NR):
         res[i] = np.nan
@@ -1089,7 +1218,7 @@ def integrate(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res):
         ok = False
         if init != INIT_REST:
             ok = steady_rotation(P, tw, tT, y)
-            if ok and init == INIT_STABLE:
+            if NHIST == 0 and ok and init == INIT_STABLE:  # (an ODE equilibrium's stability)
                 ok, stable, yeq = steady_equilibrium(P, tw, tT, 1 if y[SPEED] > 0 else -1, y, sc, tau)
                 ok = ok and stable
                 if ok:
@@ -1104,7 +1233,10 @@ def integrate(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res):
             for i in range(NS):
                 y[i] = 0.0
             impose(P, y)
-    _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res)
+    if NHIST > 0:
+        _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res, H)
+    else:
+        _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res, NO_MEMORY)
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -1139,7 +1271,7 @@ def _graze(M, y, th_ev, ce, skip):
     """The graze detector: a friction contact that broke away at its limit turning back at once (its
     located stop at θ = 0 with its speed exactly 0: its acceleration is rounding) has not broken away.
     It is then stuck again, and not looked at for the next step (flagged in ``skip``)."""
-    if th_ev == 0.0 and CONTACT_KIND[ce] == FRICTION and M[ce] != STUCK and y[CONTACT_VAR[ce]] == 0.0:
+    if th_ev == 0.0 and (NHIST == 0 or ce < NC) and CONTACT_KIND[ce] == FRICTION and M[ce] != STUCK and y[CONTACT_VAR[ce]] == 0.0:
         M[ce] = STUCK
         skip[ce] = 1
         return True
@@ -1149,10 +1281,20 @@ def _graze(M, y, th_ev, ce, skip):
 @njit(cache=True, error_model="numpy", _nrt=False)
 def _switch_all(P, tw, tT, M, H, t, y, th, th_ev, D):
     """Switch every contact whose switch lies at the event (within SIMULTANEOUS of the step), in
-    their order, each deciding by its law with the modes of those before it already switched."""
+    their order, each deciding by its law with the modes of those before it already switched, then by
+    the model's ``after_switch`` (a switch may set the modes of others, or a state exactly). Returns
+    how many switched (a model with memory logs each switch)."""
+    n = 0
     for c in range(NC):
         if th[c] <= th_ev + SIMULTANEOUS:
             M[c] = _switch(P, tw, tT, M, H, t, y, c, D)
+            if NHIST > 0:
+                _mem(P, H, t, y)
+            after_switch(P, tw, tT, M, H, t, y, c)
+            n += 1
+            if NHIST > 0:
+                log_event(H, t, c, M)
+    return n
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
@@ -1234,20 +1376,30 @@ def _section_return(P, tw, tT, M, tx, yx, sc, tau, sstol, rtol, stop, converged,
 
 
 @njit(cache=True, error_model="numpy")
-def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):  # noqa: C901
+def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res, H):  # noqa: C901
     """The run loop: the stepper (:func:`_attempt`), the detectors (switches, grazes, extrema and
     returns to the section, breakaways, stuck for good, a nearby equilibrium, stationarity,
-    accumulation), the mode switches at located events, the output, and the summary."""
+    accumulation), the mode switches at located events, the output, and the summary.
+
+    ``H`` is the memory (a model with ``NHIST > 0``; see :mod:`.history`): its history is extended
+    step by step, the breaking points are located as events, and the steady-state detectors are
+    not compiled — the steady state of a delay equation is a history, and its stability the
+    characteristic roots (:mod:`stickslip.stability`), not the eigenvalues of an ODE Jacobian: the
+    run goes to its end (status ``not converged``, regime ``unknown``), classified by the model
+    from its event log."""
     rtol = G[G_RTOL]
     t_end = G[G_TEND]
     settle = 4.0 * math.pi * tau
     sstol = G[G_SSTOL]
     stop = G[G_STOP] > 0.5
     maxsteps = int(G[G_MAXSTEPS])
-    H = NO_MEMORY
 
+    if NHIST > 0:
+        _memory_start(P, H, y)
     M = np.empty(NC, dtype=np.int64)
     _initial_modes(P, tw, tT, H, 0.0, y, mode, M)
+    if NHIST > 0:
+        log_event(H, 0.0, -1, M)
     K = np.empty((7, NS))
     yt = np.empty(NS)
     ynew = np.empty(NS)
@@ -1310,7 +1462,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):  #
         if _graze(M, y, th_ev, ce, skip):  # take this step again, stuck, not looking for a breakaway
             _rhs(P, tw, tT, M, H, t, y, K, ROW0)
             continue
-        if M[0] != STUCK:
+        if NHIST == 0 and M[0] != STUCK:
             th_x, ext = _extremum(P, tw, tT, M, H, t, y, K, hh, th_ev, ytmp, dtmp)
             if ext > 0:
                 slip_max = max(slip_max, ytmp[SPEED])
@@ -1364,17 +1516,26 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):  #
             # recompute the state at the event by a step of exactly that length, then switch modes
             hev = th_ev * hh
             _step(P, tw, tT, M, H, t, y, hev, K, yt, ynew)
+            if NHIST > 0 and ce == NC:
+                _bp_reached(H, t + hev)
             _accepted(P, H, t, hev, y, K)
             if M[0] == STUCK:
                 stuck_cum += hev
-            else:
+            elif NHIST == 0 or ce < NC:
                 run_min = min(run_min, 0.0)
                 slip_min = min(slip_min, 0.0)
             t += hev
             y[:] = ynew
             m0 = M[0]
-            _switch_all(P, tw, tT, M, H, t, y, th, th_ev, dtmp)
-            nev += 1
+            nsw = _switch_all(P, tw, tT, M, H, t, y, th, th_ev, dtmp)
+            if NHIST > 0:
+                if nsw > 0:  # a switch: a breaking point of order 0 (the derivatives jump)
+                    bp_push(H, t, 0)
+                if H[HR_META, HM_STATUS] != HS_OK:
+                    status = ST_FAIL_HISTORY
+                    break
+            if NHIST == 0 or nsw > 0:
+                nev += 1
             if m0 == STUCK and M[0] != STUCK:
                 row = nbreak % NB
                 ba[row, 0] = t
@@ -1387,7 +1548,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):  #
                 slip_min = np.inf
                 nbreak += 1
                 stick_max = max(stick_max, t - stick_t0)
-                if stop and not converged and nbreak - ba_base >= 2 and _breakaway_repeats(ba, ba_y, nbreak, sc, sstol, res):
+                if NHIST == 0 and stop and not converged and nbreak - ba_base >= 2 and _breakaway_repeats(ba, ba_y, nbreak, sc, sstol, res):
                     converged = True
                     status = ST_CONVERGED
             elif m0 != STUCK and M[0] == STUCK:
@@ -1396,7 +1557,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):  #
             _rhs(P, tw, tT, M, H, t, y, K, ROW0)
             if converged and stop:
                 break
-            if _zeno(zt, nev, t, tau):
+            if (NHIST == 0 or nsw > 0) and _zeno(zt, nev, t, tau):
                 status = ST_ZENO
                 break
             stat_since = -1.0
@@ -1412,6 +1573,11 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):  #
             y[i] = ynew[i]
             K[0, i] = K[6, i]
         h = _next_h(hh, err)
+        if NHIST > 0:
+            if H[HR_META, HM_STATUS] != HS_OK:
+                status = ST_FAIL_HISTORY
+                break
+            continue  # no steady-state detectors for a delay equation (see above)
 
         # ---- stuck for good, proven on the (linear) stuck dynamics
         long_phase = not phase_tried and t - stick_t0 > 1.5 * stick_max + tau
@@ -1479,7 +1645,9 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):  #
         _record(P, tw, tT, M, H, t, y, io, out_y, out_o, out_mode)
         io += 1
 
-    if status == ST_NOT_CONVERGED:
+    if NHIST > 0:
+        res[R_REGIME] = RG_UNKNOWN  # the model classifies the run from its event log
+    elif status == ST_NOT_CONVERGED:
         status = _summary_unconverged(P, tw, tT, sc, tau, sec_t, sec_y, sec_aux, sn[SN_N], ba, nbreak, M, y,
                                       K[0, SPEED], t, res)
     res[R_STATUS] = status
@@ -1586,6 +1754,10 @@ def flow_steps(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, maxsteps, out, ev)
     accumulate). ``ev`` (m, NS + 3) logs the first m events: time, contact 0's mode before and
     after, the state at the switch.
     """
+    if NHIST > 0:  # a flow carries an ODE state; the state of a delay model is its history
+        out[:] = np.nan
+        out[FL_STATUS] = FL_FAILED
+        return
     sc = np.empty(NS)
     tau = point_scales(P, tw, tT, sc)
     H = NO_MEMORY

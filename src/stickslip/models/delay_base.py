@@ -1,37 +1,22 @@
-"""Models with memory (delay equations): what they declare, and their runs.
+"""Models with memory (delay equations) on the engine: their declaration, runs and summaries.
 
-A delay model is a :class:`~.base.Model` whose compiled part is a *delay kernel* — bound into the
-delay integrator :mod:`stickslip._kernel.dde_engine` by :mod:`stickslip._kernel.dde_build` — rather
-than an engine kernel. Kernel contract (module constants and ``@njit`` functions; ``modes`` an int64
-array of ``NC`` contact modes, ``z`` the delayed state):
+A delay model is a :class:`~.base.Model` whose kernel declares a memory (``NHIST > 0``, the delay
+``LAG_STATE`` / ``lag_value`` and a ``prehistory``: the contract in :mod:`stickslip.models.base`).
+It runs on the one engine (:mod:`stickslip._kernel.engine`), which keeps the history of its dense
+output, locates the breaking points the delay carries forward, and logs every switch into the
+memory ``H``; this module turns a run into its dataset and steady-state summary (from that exact
+event log: the steady state of a delay equation is a history, which the engine's detectors do not
+judge), and runs sweeps point by point.
 
-``NS, NC, NEV, NOUT``
-    states, contacts, switching functions, outputs.
-``LAG_STATE``
-    -1 for a constant delay ``τ = lag_value(P)``; else the state whose value ``lag_value(P)`` ago
-    (in that state, e.g. the bit angle one blade angle back) sets the delayed time ``s``:
-    ``y_LAG(s) = y_LAG(t) − lag_value(P)``. That state must not decrease.
-``rhs(P, modes, y, z, D, j)``
-    ``dy/dt`` into row ``j`` of ``D``; no allocation.
-``event(P, modes, y, z, e) -> g``
-    switching function ``e`` (0 ≤ e < NEV): positive while the current modes hold (``inf``:
-    inactive in these modes). The integrator locates where it reaches zero.
-``switch(P, modes, y, z, e)``
-    the new modes at switch ``e`` (it may set a state exactly, e.g. a speed to 0).
-``outputs(P, modes, y, z, O, io)``, ``scales(P, sc)``
-    the outputs into row ``io``; the error scale of each state (negative: absolute, for states
-    that grow, like positions).
-``initial(P, kind, y, PRE, modes)``
-    the state at t = 0, the straight-line pre-history ``y(s) = PRE[0] + s PRE[1]`` (s ≤ 0) and the
-    initial modes (``kind``: 1 rest, 2 equilibrium).
-
-The Python side is a :class:`DelayModel`; :func:`simulate_delay` runs one (``stickslip.simulate``
-dispatches here).
+``DelayModel.dde()`` is a small facade over the engine with the former delay integrator's calling
+convention (``run(P, G, t, Y, O, M, ev_t, ev_e, ev_m, res)``: settings ``G = [rtol, t_end,
+max_steps, initial (1 rest, 2 equilibrium, 0 the kernel's own), h_max (unused)]``, the reported
+modes and event kinds of the model's ``report``, and the summary ``res = [status, t, steps, events,
+breaking points, history status, least lag]``).
 """
 
 from __future__ import annotations
 
-import importlib
 import math
 from dataclasses import dataclass
 from typing import Callable
@@ -42,39 +27,116 @@ from ..errors import ConfigError
 from .base import Model
 
 __all__ = ["DelayModel", "register_delay", "simulate_delay", "run_delay", "run_points_delay", "refuse_delay_model",
-           "DELAY_STATUS"]
+           "DELAY_STATUS", "run_memory"]
 
-#: the delay integrator's status codes (stickslip._kernel.dde_engine) → the run's ``status``
+#: a delay run's status (``res[0]``) → the run's ``status``
 DELAY_STATUS = ("finished", "failed: too many steps", "failed: step size underflow", "failed: non-finite state",
                 "failed: the delay reached further back than the history holds",
-                "failed: Zeno (switches accumulate)")  # the last: the main engine's ST_ZENO message
+                "failed: Zeno (switches accumulate)")
 MAX_EVENTS = 200_000
+
+
+def _status_map():
+    from .._kernel import codes as C
+
+    return {C.ST_NOT_CONVERGED: 0, C.ST_CONVERGED: 0, C.ST_FAIL_STEPS: 1, C.ST_FAIL_STEP: 2,
+            C.ST_FAIL_NONFINITE: 3, C.ST_FAIL_HISTORY: 4, C.ST_ZENO: 5}
 
 
 @dataclass(frozen=True)
 class DelayModel(Model):
     """A :class:`~.base.Model` with memory. Extra fields:
 
-    delay_kernel : str
-        The module holding the delay kernel (contract above).
     stability : callable
         ``stability(config) -> dict``: what :func:`stickslip.linear_stability` returns.
     events : tuple of str
-        Names of the switching functions.
+        Names of the reported event kinds.
     refusal : str
         Why shooting and continuation do not apply (their one-line refusal).
+    report : callable
+        ``report(contacts, modes) -> (kinds, reported_modes)``: the engine's switches (contact
+        indices, -1 for the initial entry) and every contact's modes after each, as the model
+        reports them (its event kinds, e.g. lift-off and touch-down of one contact as two kinds,
+        and its own mode columns).
+
+    mode_names : tuple of str
+        Names of the reported mode columns (the event log's ``event_<name>`` variables).
     """
 
-    delay_kernel: str = ""
     stability: Callable = None
     events: tuple = ()
     refusal: str = ""
+    report: Callable = None
+    mode_names: tuple = ()
+
+    @property
+    def delay_kernel(self):
+        """The kernel module (a model with memory: truthy)."""
+        return self.kernel.__name__
 
     def dde(self):
-        """The compiled delay integrator of this model."""
-        from .._kernel.dde_build import dde_engine
+        """The model's runs on the engine, in the delay integrator's calling convention."""
+        return DelayEngine(self)
 
-        return dde_engine(importlib.import_module(self.delay_kernel))
+
+class DelayEngine:
+    """``run(P, G, t, Y, O, M, ev_t, ev_e, ev_m, res)`` on the engine (see the module docstring)."""
+
+    NR = 7
+
+    def __init__(self, model):
+        self.model = model
+        self.engine = model.engine
+        self.NS, self.NOUT = self.engine.NS, self.engine.NOUT
+        self.NC = len(model.mode_names)
+
+    def run(self, P, G, out_t, out_y, out_o, out_m, ev_t, ev_e, ev_m, res, H=None):
+        from .._kernel import layout as L
+
+        init = {1: L.INIT_REST, 2: L.INIT_EQUILIBRIUM}.get(int(G[3]), L.INIT_REST)
+        R, md, H = run_memory(self.engine, P, G[0], G[1], int(G[2]), init, out_t, out_y, out_o, H)
+        times, contacts, modes = _log(H, self.engine.NC)
+        kinds, rep = self.model.report(contacts, modes) if self.model.report else (contacts, modes)
+        k = min(times.size, ev_t.shape[0])
+        ev_t[:k], ev_e[:k] = times[:k], kinds[:k]
+        ev_m[:k] = rep[:k, :ev_m.shape[1]]
+        ok = np.isfinite(md[:, 0])
+        if out_m.shape[1]:
+            _, mrep = self.model.report(np.zeros(md.shape[0], np.int64), np.nan_to_num(md).astype(np.int64)) \
+                if self.model.report else (None, md)
+            out_m[ok] = mrep[ok, :out_m.shape[1]]
+        from .._kernel import history as hs
+
+        meta = H[hs.HR_META]
+        res[:7] = (_status_map().get(int(R[L.R_STATUS]), 2), R[L.R_T], R[L.R_NSTEPS], times.size,
+                   meta[hs.HM_NBP], meta[hs.HM_STATUS], meta[hs.HM_LAGMIN])
+        return int(ok.sum())
+
+
+def run_memory(eng, P, rtol, t_end, max_steps, init, out_t, out_y, out_o, H=None, tw=None, tT=None):
+    """One run of a model with memory on the engine: ``(R, modes, H)`` — the engine's summary, the
+    contacts' modes at the output times (NaN where not recorded), and the memory (its history and
+    event log; ``H`` given: the run continues it)."""
+    from .._kernel import codes as C
+    from .._kernel import layout as L
+
+    G = np.zeros(L.NG)
+    G[L.G_RTOL], G[L.G_TEND], G[L.G_MAXSTEPS], G[L.G_INIT], G[L.G_SSTOL] = rtol, t_end, max_steps, init, 1e-6
+    if H is None:
+        H = eng.new_memory()
+    out_t = np.asarray(out_t, float)
+    md = np.full((out_t.size, eng.NC), np.nan)
+    R = np.empty(eng.NR)
+    tw = np.zeros(0) if tw is None else tw
+    tT = np.zeros(0) if tT is None else tT
+    eng.integrate_memory(P, tw, tT, np.zeros(eng.NS), C.AUTO, G, out_t, out_y, out_o, md, R, H)
+    return R, md, H
+
+
+def _log(H, nc):
+    from .._kernel.history import event_log
+
+    return event_log(H, nc)
 
 
 def register_delay(model: DelayModel) -> DelayModel:
@@ -85,8 +147,8 @@ def register_delay(model: DelayModel) -> DelayModel:
 
 def run_delay(cfg, t_out, *, initial=None, max_events=MAX_EVENTS):
     """Run a delay model's config, recording at ``t_out`` (s). Returns ``(Y, O, M, events, res)``:
-    states, outputs, modes at the output times, the event log ``(times, function, modes after)``,
-    and the integrator's summary (``dde_engine``: status, t, steps, events, breaking points, …)."""
+    states, outputs, reported modes at the output times, the event log ``(times, kind, modes
+    after)``, and the summary (``DelayEngine.run``: status, t, steps, events, breaking points, …)."""
     model = cfg.spec
     eng = model.dde()
     p = cfg.params
@@ -95,8 +157,9 @@ def run_delay(cfg, t_out, *, initial=None, max_events=MAX_EVENTS):
     kind = 2 if (initial or cfg.get("simulation.initial")) == "equilibrium" else 1
     G = np.array([cfg.get("simulation.rtol"), duration, 20_000_000, kind, duration / 20.0])
     n = len(t_out)
-    Y, O, M = np.full((n, eng.NS), np.nan), np.full((n, eng.NOUT), np.nan), np.zeros((n, eng.NC), np.int64)
-    ev_t, ev_e, ev_m = np.full(max_events, np.nan), np.zeros(max_events, np.int64), np.zeros((max_events, eng.NC), np.int64)
+    nc = len(model.mode_names)
+    Y, O, M = np.full((n, eng.NS), np.nan), np.full((n, eng.NOUT), np.nan), np.zeros((n, nc), np.int64)
+    ev_t, ev_e, ev_m = np.full(max_events, np.nan), np.zeros(max_events, np.int64), np.zeros((max_events, nc), np.int64)
     res = np.zeros(eng.NR)
     eng.run(P, G, np.asarray(t_out, float), Y, O, M, ev_t, ev_e, ev_m, res)
     k = min(int(res[3]), max_events)
@@ -189,7 +252,7 @@ def simulate_delay(cfg, *, output_from=0.0):
     names = np.array(["initial", *model.events], dtype=object)[fn + 1].astype(str)
     data["event_time"] = (("event",), times, {"units": "s", "long_name": "time of each switch (located)"})
     data["event_kind"] = (("event",), names, {"long_name": "switching function (initial: the starting modes)"})
-    for c, name in enumerate(("torsional_mode", "axial_mode")[:modes.shape[1]]):
+    for c, name in enumerate(model.mode_names[:modes.shape[1]]):
         data[f"event_{name}"] = (("event",), modes[:, c], {"long_name": f"{name.replace('_', ' ')} after the switch"})
     ds = xr.Dataset(data, coords={"time": ("time", t, {"units": "s", "long_name": "time"})})
     ds.attrs.update({"model": cfg.model, "config": cfg.to_toml(), "rtol": float(cfg.get("simulation.rtol"))})
@@ -231,7 +294,7 @@ def run_points_delay(base, points, *, initial="rest", chains=None, start=None) -
         raise ConfigError("initial", f"model '{base.model}' has memory (a history), which sweeps do not carry "
                                      "from point to point: sweep it with initial 'rest' (each point from "
                                      "its config's simulation.initial)")
-    base.spec.dde()  # compile (or load) once, before the threads
+    base.spec.engine  # compile (or load) once, before the threads
     with ThreadPoolExecutor(max_workers=n_threads()) as pool:
         rows = list(pool.map(lambda ch: _point(base, ch), points))
     n = len(points)

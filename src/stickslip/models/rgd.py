@@ -44,155 +44,183 @@ import math
 import numpy as np
 from numba import njit
 
+from .._kernel.codes import FRICTION, GAP, IN_CONTACT, LIFTED, STUCK
+
 NS = 5
 U_, V_, PHI, OMEGA, X_ = 0, 1, 2, 3, 4  # states
-NC = 2  # contacts: torsional, axial
-NEV = 3  # switching functions: torsional, axial speed/hold/touch-down, lift-off
 NOUT = 3  # wob, bit_torque, depth_of_cut
-LAG_STATE = PHI
-T_SLIP, T_STUCK, T_BACK = 1, 0, -1  # torsional modes
-A_DOWN, A_HOLD, A_UP, A_LIFT = 1, 0, -1, 2  # axial modes
+CYCLIC = PHI
+# the contacts: torsional (the bit's stick), axial (the wear flats' one-sided law), lift-off (d_n ≥ 0)
+C_TORSION, C_AXIAL, C_LIFT = 0, 1, 2
+CONTACT_KIND = (FRICTION, FRICTION, GAP)
+CONTACT_VAR = (OMEGA, V_, -1)
+NHIST = NS  # the engine keeps the history of every state (the depth of cut reads U one blade back)
+LAG_STATE = PHI  # the lag solves Φ(t) − Φ(t − t_n) = 2π/n
+ABSOLUTE_ERROR = 1  # the positions grow: the error control measures every state against its scale
+T_SLIP, T_STUCK, T_BACK = 1, 0, -1  # torsional modes (the engine's FRICTION modes)
+A_DOWN, A_HOLD, A_UP, A_LIFT = 1, 0, -1, 2  # axial modes as reported: the axial contact's, or lifted
 # parameter vector
 P_N, P_A, P_KW, P_KT, P_WF, P_TF, P_M, P_I, P_C, P_CA, P_CT, P_W0, P_OM0, P_V0, P_X0, P_DSC, NP = range(17)
 INIT_REST, INIT_EQUILIBRIUM = 1, 2
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, error_model="numpy", inline="always")
 def lag_value(P):
     """The blade angle 2π/n (rad): the lag solves Φ(t) − Φ(t − t_n) = 2π/n."""
     return 2.0 * math.pi / P[P_N]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def _forces(P, modes, y, z):
-    """(W, T_sliding, W_c) at state y with delayed state z: the weight on bit, the torque the bit
-    resists with while turning (N, N·m), and the cutting force."""
-    if modes[1] == A_LIFT:
+@njit(cache=True, error_model="numpy", inline="always")
+def _forces(P, M, y, H):
+    """(W, T_sliding, W_c) in the modes ``M``, the delayed state in ``H[0]``: the weight on bit, the
+    torque the bit resists with while turning (N, N·m), and the cutting force."""
+    if M[C_LIFT] == LIFTED:
         return 0.0, 0.0, 0.0
-    d = y[U_] - z[U_]
+    d = y[U_] - H[0, U_]
     wc, tc = P[P_KW] * d, P[P_KT] * d
-    if modes[1] == A_DOWN:
+    if M[C_AXIAL] > 0:
         wf = P[P_WF]
-    elif modes[1] == A_UP:
+    elif M[C_AXIAL] < 0:
         wf = 0.0
     else:  # held at V = 0: the wear flats carry what the cutters do not, within [0, a l σ]
         wf = min(max(P[P_W0] - wc, 0.0), P[P_WF])
     return wc + wf, tc + P[P_TF] * wf / P[P_WF], wc
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def rhs(P, modes, y, z, D, j):
+@njit(cache=True, error_model="numpy", inline="always")
+def rhs(P, tw, tT, M, H, t, y, D, j):
     """M V' = W₀ − W − c_a V,  I Ω' = C X − c_t Ω − T,  X' = Ω₀ − Ω (stuck: Ω ≡ 0; held: V ≡ 0)."""
-    w, t, _ = _forces(P, modes, y, z)
-    if modes[1] == A_HOLD:
+    w, tq, _ = _forces(P, M, y, H)
+    if M[C_AXIAL] == STUCK and M[C_LIFT] != LIFTED:
         D[j, U_] = 0.0
         D[j, V_] = 0.0
     else:
         D[j, U_] = y[V_]
         D[j, V_] = (P[P_W0] - w - P[P_CA] * y[V_]) / P[P_M]
-    if modes[0] == T_STUCK:
+    if M[C_TORSION] == STUCK:
         D[j, PHI] = 0.0
         D[j, OMEGA] = 0.0
+        D[j, X_] = P[P_OM0]
     else:
         D[j, PHI] = y[OMEGA]
-        D[j, OMEGA] = (P[P_C] * y[X_] - P[P_CT] * y[OMEGA] - modes[0] * t) / P[P_I]
-    D[j, X_] = P[P_OM0] - (0.0 if modes[0] == T_STUCK else y[OMEGA])
+        D[j, OMEGA] = (P[P_C] * y[X_] - P[P_CT] * y[OMEGA] - M[C_TORSION] * tq) / P[P_I]
+        D[j, X_] = P[P_OM0] - y[OMEGA]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def _hold_margin(P, y, z):
-    """Held axially: min(a l σ − F, F) with F = W₀ − W_c the force the wear flats must carry."""
-    f = P[P_W0] - P[P_KW] * (y[U_] - z[U_])
-    return min(P[P_WF] - f, f)
+@njit(cache=True, error_model="numpy", inline="always")
+def hold(P, tw, tT, M, H, t, y, c):
+    """What a stuck contact must hold. Torsional: the spring torque C X in units of the static
+    limit T_c + T_f (its limits are ±1; lifted, the limit is 0 and any twist breaks away). Axial:
+    the force the wear flats must carry, W₀ − W_c (limits [0, a l σ]); lifted, nothing holds the bit
+    (a force above the limit: it moves down)."""
+    if c == C_TORSION:
+        _, ts, _ = _forces(P, M, y, H)
+        return P[P_C] * y[X_] / max(ts, 1e-300)
+    if M[C_LIFT] == LIFTED:
+        return P[P_WF] + abs(P[P_W0]) + 1.0
+    return P[P_W0] - P[P_KW] * (y[U_] - H[0, U_])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def event(P, modes, y, z, e):
-    """Switching functions, positive while the modes hold: 0 torsional, 1 axial, 2 lift-off."""
-    if e == 0:
-        if modes[0] == T_STUCK:
-            _, t, _ = _forces(P, modes, y, z)
-            return t - abs(P[P_C] * y[X_])
-        return modes[0] * y[OMEGA]
-    if e == 1:
-        if modes[1] == A_LIFT:
-            return z[U_] - y[U_]  # touch-down: d_n back above 0
-        if modes[1] == A_HOLD:
-            return _hold_margin(P, y, z)
-        return modes[1] * y[V_]
-    if modes[1] == A_LIFT:
-        return np.inf
-    return y[U_] - z[U_]  # lift-off: d_n reaches 0
+@njit(cache=True, error_model="numpy", inline="always")
+def limits(P, c):
+    """The stuck intervals: ±1 (torsional, in units of the static limit), [0, a l σ] (axial)."""
+    if c == C_TORSION:
+        return -1.0, 1.0
+    return 0.0, P[P_WF]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def _axial_at_rest(P, y, z):
-    f = P[P_W0] - P[P_KW] * (y[U_] - z[U_])
-    return A_DOWN if f > P[P_WF] else (A_UP if f < 0.0 else A_HOLD)
+@njit(cache=True, error_model="numpy", inline="always")
+def gap(P, tw, tT, M, H, t, y, c):
+    """The depth of cut d_n = U(t) − U(t − t_n): in contact while ≥ 0."""
+    return y[U_] - H[0, U_]
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def switch(P, modes, y, z, e):
-    """The new modes at switch ``e`` (the set-valued laws decide stuck/held or which way to move)."""
-    if e == 0:
-        tau = P[P_C] * y[X_]
-        if modes[0] != T_STUCK:
-            y[OMEGA] = 0.0
-            modes[0] = T_STUCK
-            _, t, _ = _forces(P, modes, y, z)
-            if abs(tau) > t:
-                modes[0] = T_SLIP if tau > 0.0 else T_BACK
-        else:
-            modes[0] = T_SLIP if tau > 0.0 else T_BACK
-    elif e == 1:
-        if modes[1] == A_LIFT:  # touch-down: d_n = 0 exactly
-            y[U_] = z[U_]
-            modes[1] = A_DOWN if y[V_] > 0.0 else (A_UP if y[V_] < 0.0 else _axial_at_rest(P, y, z))
-        elif modes[1] == A_HOLD:  # the force to carry left [0, a l σ] at its upper or lower end
-            f = P[P_W0] - P[P_KW] * (y[U_] - z[U_])
-            modes[1] = A_DOWN if f >= 0.5 * P[P_WF] else A_UP
-        else:
-            y[V_] = 0.0
-            modes[1] = _axial_at_rest(P, y, z)
-    else:  # lift-off: d_n = 0 exactly
-        y[U_] = z[U_]
-        modes[1] = A_LIFT
+@njit(cache=True, error_model="numpy", inline="always")
+def active(P, M, c):
+    """The wear flats' contact does not switch while the bit is off the rock."""
+    return not (c == C_AXIAL and M[C_LIFT] == LIFTED)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def outputs(P, modes, y, z, O, io):
+@njit(cache=True, error_model="numpy", inline="always")
+def _axial_at_rest(P, y, H):
+    f = P[P_W0] - P[P_KW] * (y[U_] - H[0, U_])
+    return 1 if f > P[P_WF] else (-1 if f < 0.0 else STUCK)
+
+
+@njit(cache=True, error_model="numpy", inline="always")
+def after_switch(P, tw, tT, M, H, t, y, c):
+    """At a lift-off or touch-down through d_n = 0, d_n = 0 exactly (not where the bit lands on the
+    step a stuck blade left: the lag jumps over the stick, and so does d_n); touched down, the wear
+    flats' mode follows the axial speed (at rest, their law)."""
+    if c == C_LIFT:
+        if abs(y[U_] - H[0, U_]) <= 1e-6 * P[P_DSC]:
+            y[U_] = H[0, U_]
+        if M[C_LIFT] == IN_CONTACT:
+            M[C_AXIAL] = 1 if y[V_] > 0.0 else (-1 if y[V_] < 0.0 else _axial_at_rest(P, y, H))
+
+
+@njit(cache=True, error_model="numpy")
+def outputs(P, tw, tT, M, H, t, y, O, io):
     """wob (N), bit_torque (N·m: the sliding torque, or the held spring torque while stuck),
     depth_of_cut per revolution n·d_n (m)."""
-    w, t, _ = _forces(P, modes, y, z)
+    w, tq, _ = _forces(P, M, y, H)
     O[io, 0] = w
-    O[io, 1] = modes[0] * t if modes[0] != T_STUCK else P[P_C] * y[X_] - P[P_CT] * y[OMEGA]
-    O[io, 2] = P[P_N] * (y[U_] - z[U_])
+    O[io, 1] = M[C_TORSION] * tq if M[C_TORSION] != STUCK else P[P_C] * y[X_] - P[P_CT] * y[OMEGA]
+    O[io, 2] = P[P_N] * (y[U_] - H[0, U_])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def scales(P, sc):
-    """Absolute error scales (negative: not relative to the growing positions)."""
-    sc[U_] = -P[P_DSC]
-    sc[V_] = -P[P_DSC] * P[P_OM0]
-    sc[PHI] = -1.0
-    sc[OMEGA] = -P[P_OM0]
-    sc[X_] = -max(abs(P[P_X0]), 1e-3)
+@njit(cache=True, error_model="numpy")
+def scales(P, tw, tT, w_nom, sc):
+    """Absolute error scales (the depth of cut, its rate, a radian, Ω₀, the steady twist); returns
+    the steady lag 2π/(n Ω₀) as the time scale."""
+    sc[U_] = P[P_DSC]
+    sc[V_] = P[P_DSC] * P[P_OM0]
+    sc[PHI] = 1.0
+    sc[OMEGA] = P[P_OM0]
+    sc[X_] = max(abs(P[P_X0]), 1e-3)
+    return 2.0 * math.pi / (P[P_N] * P[P_OM0])
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def initial(P, kind, y, PRE, modes):
-    """Steady drilling (pre-history U = V₀ t, Φ = Ω₀ t), or a bit at rest on a flat bottom (U = 0;
-    the virtual pre-rotation Φ = Ω₀ t makes every earlier blade pass at the same height: d_n = 0)."""
+@njit(cache=True, error_model="numpy")
+def speed_range(P, tw, tT):
+    """The bit turns at the imposed surface speed in steady drilling."""
+    return P[P_OM0], P[P_OM0]
+
+
+@njit(cache=True, error_model="numpy")
+def speed_balance(P, tw, tT, w):
+    return 0.0
+
+
+@njit(cache=True, error_model="numpy")
+def fill_steady(P, tw, tT, w, y):
+    """Steady drilling: U = Φ = 0 at t = 0, V = V₀, Ω = Ω₀, X = X₀."""
     for i in range(NS):
         y[i] = 0.0
+    y[V_], y[OMEGA], y[X_] = P[P_V0], w, P[P_X0]
+
+
+@njit(cache=True, error_model="numpy")
+def impose(P, y):
+    return None
+
+
+@njit(cache=True, error_model="numpy")
+def dynamic_states(P, idx):
+    idx[0], idx[1], idx[2] = V_, OMEGA, X_
+    return 3
+
+
+@njit(cache=True, error_model="numpy")
+def prehistory(P, y, PRE):
+    """The straight line before t = 0: steady drilling (U = V₀ t, Φ = Ω₀ t), or a bit at rest on a
+    flat bottom (U = 0; the virtual pre-rotation Φ = Ω₀ t makes every earlier blade pass at the same
+    height: d_n = 0)."""
+    for i in range(NS):
+        PRE[0, i] = y[i]
+        PRE[1, i] = 0.0
+    PRE[1, U_] = y[V_]
     PRE[1, PHI] = P[P_OM0]
-    if kind == INIT_EQUILIBRIUM:
-        PRE[1, U_] = P[P_V0]
-        y[V_], y[OMEGA], y[X_] = P[P_V0], P[P_OM0], P[P_X0]
-        modes[0], modes[1] = T_SLIP, A_DOWN
-    else:
-        modes[0] = T_STUCK
-        modes[1] = A_LIFT if P[P_W0] < 0.0 else (A_DOWN if P[P_W0] > P[P_WF] else A_HOLD)
 
 
 # ------------------------------------------------------------------ declaration
@@ -484,6 +512,19 @@ DATASET_VARIABLES = (
 EVENT_NAMES = ("torsional", "axial", "lift-off")
 
 
+def report(contacts, modes):
+    """The engine's switches as reported: kinds 0 torsional, 1 axial (the wear flats' stop and hold,
+    and the touch-down), 2 lift-off (-1: the initial entry); modes (torsional, axial), the axial one
+    ``A_LIFT`` while the bit is off the rock."""
+    from .._kernel.codes import LIFTED
+
+    contacts = np.asarray(contacts)
+    lifted = modes[:, C_LIFT] == LIFTED
+    kinds = np.where(contacts == C_LIFT, np.where(lifted, 2, 1), contacts)
+    out = np.stack([modes[:, C_TORSION], np.where(lifted, A_LIFT, modes[:, C_AXIAL])], axis=1)
+    return kinds.astype(np.int64), out.astype(np.int64)
+
+
 def attrs(p) -> dict:
     s = steady_drilling(p)
     out = {k: float(getattr(p, k)) for k in ("radius", "blades", "intrinsic_specific_energy", "cutting_ratio",
@@ -496,11 +537,11 @@ def attrs(p) -> dict:
 
 
 MODEL = register_delay(DelayModel(
-    name="rgd", kernel=None, schema=SCHEMA, build=build, pack=pack, states=(), outputs=(),
+    name="rgd", kernel=__import__("sys").modules[__name__], schema=SCHEMA, build=build, pack=pack, states=(), outputs=(),
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs,
     choices={"hoist.mode": ("rate", "load"), "simulation.initial": ("rest", "equilibrium")},
     defaults={"wear_flat.geometry": 1.0, "string.axial_damping": 0.0, "string.torsional_damping": 0.0},
-    delay_kernel=__name__, stability=linear_stability, events=EVENT_NAMES,
+    stability=linear_stability, events=EVENT_NAMES, report=report, mode_names=("torsional_mode", "axial_mode"),
     refusal="the RGD model is a delay equation: its state is a history, which periodic-orbit shooting "
             "and continuation do not carry yet",
 ))
