@@ -82,12 +82,7 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
         if normal_force is not None:
             raise ConfigError("normal_force", "only the test_rig model takes a normal-force series")
         return simulate_waves(cfg, output_from=output_from)
-    if getattr(model, "delay_kernel", ""):  # a model with memory: the delay integrator
-        if normal_force is not None:
-            raise ConfigError("normal_force", f"model '{cfg.model}' takes no normal-force series (only test_rig does)")
-        from .models.delay_base import simulate_delay
-
-        return simulate_delay(cfg, output_from=output_from)
+    memory = getattr(model, "delay_kernel", "")  # a model with memory (a delay equation)
     if normal_force is not None:
         p = _driven(cfg, p, normal_force)
     duration, G = run_settings(cfg, stop=False)
@@ -109,7 +104,14 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
     O = np.full((n, eng.NOUT), np.nan)
     md = np.full((n, eng.NC), np.nan)
     res = np.empty(eng.NR)
-    _integrate(eng, (P, tw, tT, np.zeros(eng.NS), 0, G, t, Y, O, md, res), md, duration, progress)
+    args = (P, tw, tT, np.zeros(eng.NS), 0, G, t, Y, O, md, res)
+    if memory:  # its history and event log are the run's memory H
+        from .models.delay_base import memory_dataset
+
+        H = eng.new_memory()
+        _integrate(eng.integrate_memory, (*args, H), md, duration, progress)
+        return memory_dataset(cfg, t, Y, O, md, res, H)
+    _integrate(eng.integrate, args, md, duration, progress)
 
     data = dict(model.variables(p, Y, O))
     data["stuck"] = (md[:, 0] == STUCK).astype(np.int8)
@@ -131,21 +133,21 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
 PROGRESS_AFTER, POLL = 3.0, 0.1
 
 
-def _integrate(eng, args, md, duration, progress):
-    """``eng.integrate(*args)``, interruptible: on a worker thread (the entry point releases the
+def _integrate(run, args, md, duration, progress):
+    """``run(*args)`` (the engine's ``integrate``), interruptible: on a worker thread (the entry point releases the
     GIL, see :mod:`stickslip._kernel.build`) while this thread waits in short polls, where Ctrl-C
     (and the CLI's SIGTERM) arrive; the output rows filled so far (``md``) are the progress."""
     import threading
     import time
 
     if threading.current_thread() is not threading.main_thread():
-        eng.integrate(*args)  # no signals to wait for here
+        run(*args)  # no signals to wait for here
         return
     failure = []
 
     def work():
         try:
-            eng.integrate(*args)
+            run(*args)
         except BaseException as exc:  # noqa: BLE001 - re-raised on the calling thread
             failure.append(exc)
 

@@ -89,6 +89,7 @@ def _source(kernel) -> str:
 #: appended to each generated engine: its one-run entry point releases the GIL (same code, same
 #: cache file), so :func:`stickslip.simulate` can run it on a worker thread and stay interruptible
 NOGIL = ('\n\n# ---- generated: the one-run entry point without the GIL (stickslip._kernel.build)\n'
+         'integrate_memory = njit(cache=True, nogil=True, error_model="numpy")(integrate_memory.py_func)\n'
          'integrate = njit(cache=True, nogil=True, error_model="numpy")(integrate.py_func)\n')
 
 

@@ -469,7 +469,11 @@ def _friction_switch(P, tw, tT, M, H, t, y, c, D):
             if lo == -hi:
                 grows = abs(tn) > abs(tq)
             else:
-                grows = tn > tq if tq > 0.5 * (lo + hi) else tn < tq
+                # one-sided limits: moving out at either end, and towards the end it leaves by — the
+                # hold may jump across the far end (the wear flats of a drag bit whose depth of cut
+                # jumps to 0 where the lag passes over a stick)
+                grows = _excess(tn, lo, hi) > _excess(tq, lo, hi)
+                tq = tn
             if not grows:
                 return STUCK
         return 1 if tq > 0.5 * (lo + hi) else -1

@@ -98,6 +98,39 @@ The equilibrium and stability analyses (Newton, Jacobian, the stuck-for-good pro
 and ``hold`` with an empty memory and ``t = 0``. The stuck-for-good proof (a Lyapunov bound on the
 stuck dynamics) is made only for a model with one contact.
 
+Memory (delay equations)
+~~~~~~~~~~~~~~~~~~~~~~~~
+A model whose ``rhs`` reads its own past declares a memory; the engine then keeps the dense output
+(the DP5 interpolant) of every accepted step and passes it as ``H`` (:mod:`stickslip._kernel.history`).
+Before every call of ``rhs``, ``hold``, ``gap``, ``outputs`` and ``after_switch`` it writes the
+*delayed state* ``z = y(s)`` into row 0, so the model reads ``H[0, i]`` and nothing else of ``H``:
+
+``NHIST`` (int, default 0)
+    ``NS`` to keep a history (0: none — the engine then compiles no memory code at all, so the
+    models without one pay nothing: every memory branch is behind a compile-time ``NHIST > 0``).
+``LAG_STATE`` (int, default -1), ``lag_value(P) -> float``
+    The delay: ``-1`` for a constant one, ``s = t − lag_value(P)``; else a state that never
+    decreases (a bit angle), and ``s`` the latest past time at which it was ``y[LAG_STATE] −
+    lag_value(P)`` (a drag bit's blade one blade angle back: a state-dependent delay).
+``prehistory(P, y, PRE)``
+    The history before t = 0, a straight line through the initial state ``y``: ``PRE[0, i]`` its
+    value at s = 0, ``PRE[1, i]`` its slope (steady drilling, a bit at rest, a constant).
+
+The breaking points — t = 0, every switch, and each instant the delayed argument reaches one (up to
+order 5) — are located as events, so no step straddles one; a step is at most half the current lag.
+The steady-state detectors (sections, Newton, the Jacobian's eigenvalues, stuck for good) are not
+compiled for such a model: its steady state is a history, its stability the characteristic roots of
+the linearised delay equation (:mod:`stickslip.stability`). The run goes to its end, logs every
+switch in ``H`` and the model classifies it (:mod:`stickslip.models.delay_base`).
+
+Optional, for any model: ``active(P, M, c) -> bool`` (default True): whether contact ``c`` switches
+in the modes ``M`` of the others (the wear flats while the bit is lifted do not);
+``after_switch(P, tw, tT, M, H, t, y, c)`` (default: nothing), called after contact ``c`` switched
+(every contact at that instant in order): it may set other contacts' modes or a state exactly (a
+touch-down sets the wear flats' mode, and ``d_n = 0``); ``ABSOLUTE_ERROR`` (int, default 0): 1 to
+measure every state's local error against its scale alone, not relative to its value (states
+that grow without bound: positions, angles).
+
 Optional: ``NORM_STATES`` (int, default ``NS``), the count the error norm's mean square is divided
 by (a model that grows states with zero derivative keeps its runs unchanged), and
 ``KERNEL_DEPENDENCIES`` (a tuple of modules whose compiled functions the kernel calls, e.g.

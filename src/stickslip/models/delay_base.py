@@ -26,7 +26,7 @@ import numpy as np
 from ..errors import ConfigError
 from .base import Model
 
-__all__ = ["DelayModel", "register_delay", "simulate_delay", "run_delay", "run_points_delay", "refuse_delay_model",
+__all__ = ["DelayModel", "register_delay", "memory_dataset", "run_delay", "run_points_delay", "refuse_delay_model",
            "DELAY_STATUS", "run_memory"]
 
 #: a delay run's status (``res[0]``) → the run's ``status``
@@ -95,22 +95,33 @@ class DelayEngine:
 
         init = {1: L.INIT_REST, 2: L.INIT_EQUILIBRIUM}.get(int(G[3]), L.INIT_REST)
         R, md, H = run_memory(self.engine, P, G[0], G[1], int(G[2]), init, out_t, out_y, out_o, H)
-        times, contacts, modes = _log(H, self.engine.NC)
-        kinds, rep = self.model.report(contacts, modes) if self.model.report else (contacts, modes)
+        mrep, (times, kinds, modes), summary = reported(self.model, R, md, H)
         k = min(times.size, ev_t.shape[0])
         ev_t[:k], ev_e[:k] = times[:k], kinds[:k]
-        ev_m[:k] = rep[:k, :ev_m.shape[1]]
+        ev_m[:k] = modes[:k, :ev_m.shape[1]]
         ok = np.isfinite(md[:, 0])
-        if out_m.shape[1]:
-            _, mrep = self.model.report(np.zeros(md.shape[0], np.int64), np.nan_to_num(md).astype(np.int64)) \
-                if self.model.report else (None, md)
-            out_m[ok] = mrep[ok, :out_m.shape[1]]
-        from .._kernel import history as hs
-
-        meta = H[hs.HR_META]
-        res[:7] = (_status_map().get(int(R[L.R_STATUS]), 2), R[L.R_T], R[L.R_NSTEPS], times.size,
-                   meta[hs.HM_NBP], meta[hs.HM_STATUS], meta[hs.HM_LAGMIN])
+        out_m[ok] = mrep[ok, :out_m.shape[1]]
+        res[:7] = summary
         return int(ok.sum())
+
+
+def reported(model, R, md, H):
+    """A run of a model with memory as the model reports it: ``(modes, events, res)`` — its mode
+    columns at the output times, the event log ``(times, kinds, modes after)``, and the summary
+    ``[status, t, steps, events, breaking points, history status, least lag]``."""
+    from .._kernel import history as hs
+    from .._kernel import layout as L
+
+    times, contacts, modes = hs.event_log(H, md.shape[1])
+    if model.report is not None:
+        kinds, modes = model.report(contacts, modes)
+        _, mrep = model.report(np.zeros(md.shape[0], np.int64), np.nan_to_num(md).astype(np.int64))
+    else:
+        kinds, mrep = contacts, md
+    meta = H[hs.HR_META]
+    res = np.array([_status_map().get(int(R[L.R_STATUS]), 2), R[L.R_T], R[L.R_NSTEPS], times.size,
+                    meta[hs.HM_NBP], meta[hs.HM_STATUS], meta[hs.HM_LAGMIN]])
+    return mrep, (times, kinds, modes), res
 
 
 def run_memory(eng, P, rtol, t_end, max_steps, init, out_t, out_y, out_o, H=None, tw=None, tT=None):
@@ -220,31 +231,17 @@ def delay_summary(model, ev, t, w, res, *, stuck=(0, 0), lifted=(1, 2), window=0
     return out
 
 
-def _check_grid(cfg, output_from):
-    duration = float(cfg.get("simulation.duration"))
-    dt = float(cfg.get("simulation.output_step"))
-    if not duration > 0:
-        raise ConfigError("simulation.duration", f"must be positive, got {duration:g} s")
-    if not 0 < dt <= duration:
-        raise ConfigError("simulation.output_step", f"must lie in (0, duration], got {dt:g} s")
-    if not 0 <= output_from <= duration:
-        raise ConfigError("output_from", f"must lie in [0, duration = {duration:g} s], got {output_from!r}")
-    n = int(math.floor(duration / dt * (1 + 1e-12))) + 1
-    first = int(math.ceil(output_from / dt * (1 - 1e-12)))
-    return np.arange(first, n) * dt
-
-
-def simulate_delay(cfg, *, output_from=0.0):
-    """One run of a delay model's config: the dataset :func:`stickslip.simulate` returns (kind
-    ``run``), with the event log on dimension ``event`` (``event_time``, ``event_kind``, and the
-    modes after each switch) and the steady-state metrics as ``steady_*`` attributes."""
+def memory_dataset(cfg, t, Y, O, md, R, H):
+    """The dataset of one run of a model with memory (:func:`stickslip.simulate` ran it on the
+    engine: states ``Y``, outputs ``O``, contact modes ``md`` at the times ``t``, summary ``R``, memory
+    ``H``): kind ``run``, with the event log on dimension ``event`` (``event_time``, ``event_kind``,
+    and the modes after each switch) and the steady-state metrics as ``steady_*`` attributes."""
     import xarray as xr
 
     from ..io import tag
 
     model, p = cfg.spec, cfg.params
-    t = _check_grid(cfg, output_from)
-    Y, O, M, ev, res = run_delay(cfg, t)
+    M, ev, res = reported(model, R, md, H)
     info = {v.name: v for v in model.dataset_variables}
     data = {k: (("time",), v, {"units": info[k].units, "long_name": info[k].long_name})
             for k, v in model.variables(p, Y, O, M).items()}

@@ -21,7 +21,7 @@ with ``W = W_c + W_f`` the weight on bit and ``T = T_c + T_f`` the torque on bit
 constant axial force the hoist leaves on the bit assembly (``hoist.load``; or, with
 ``hoist.rate``, the force that drills steadily at that ROP at Ω₀).
 
-Two contacts, both located as events by the delay integrator (:mod:`stickslip._kernel.dde_engine`):
+Three contacts, located as events by the engine (:mod:`stickslip._kernel.engine`, with the memory of its dense output):
 
 * **torsional** (modes slipping ±, stuck): the bit sticks when Ω reaches 0 with the spring torque
   C X within the static limit T_c + T_f, and breaks away when C X exceeds it;
