@@ -129,12 +129,14 @@ NSCAN = 512  # grid of the scan for the fastest steady speed
 NODES = np.array([0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0])  # the stages' times, fractions of the step
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
-def _step(P, tw, tT, M, H, t, y, h, K, yt, ynew):
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
+def _stages(P, tw, tT, M, H, t, y, h, K, yt, ynew):
     """One DP5 step of size h from y at time t; K[0] = f(y) on entry, K[1..6] and ynew on exit (FSAL).
 
     The model's ``rhs`` is called from these two sites (numba inlines it here when the model declares
-    it ``inline="always"``); everywhere else the engine calls it through :func:`_rhs`."""
+    it ``inline="always"``); everywhere else the engine calls it through :func:`_rhs`. Inlined into
+    the stepper (:func:`_attempt`, the hot path: a call there passes ~70 words of array
+    descriptors per step); every other caller goes through :func:`_step`."""
     for s in range(1, 6):
         for i in range(NS):
             acc = 0.0
@@ -151,12 +153,18 @@ def _step(P, tw, tT, M, H, t, y, h, K, yt, ynew):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
+def _step(P, tw, tT, M, H, t, y, h, K, yt, ynew):
+    """One DP5 step (:func:`_stages`), for the steps recomputed to an event or a section."""
+    _stages(P, tw, tT, M, H, t, y, h, K, yt, ynew)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _rhs(P, tw, tT, M, H, t, y, D, j):
     """The model's right-hand side, for every call but the integrator's stages (one compiled copy)."""
     rhs(P, tw, tT, M, H, t, y, D, j)
 
 
-@njit(cache=True, error_model="numpy", _nrt=False)
+@njit(cache=True, inline="always", error_model="numpy", _nrt=False)
 def _error_norm(y, ynew, K, h, rtol, sc):
     s = 0.0
     for i in range(NS):
@@ -197,7 +205,7 @@ def _attempt(P, tw, tT, M, H, t, y, h, t_end, K, yt, ynew, rtol, sc, nsteps, max
         if h <= 1e-14 * max(1.0, t):
             return ST_FAIL_STEP, h, h, 0.0
         hh = min(h, t_end - t)
-        _step(P, tw, tT, M, H, t, y, hh, K, yt, ynew)
+        _stages(P, tw, tT, M, H, t, y, hh, K, yt, ynew)
         err = _error_norm(y, ynew, K, hh, rtol, sc)
         if not math.isfinite(err):
             h = 0.25 * hh
@@ -1117,6 +1125,14 @@ def _rates_below(K, sc, tau, tol):
 
 
 @njit(cache=True, error_model="numpy", _nrt=False)
+def _may_turn(a0, a1, th_ev):
+    """Whether :func:`_extremum` can find anything in the step (the observed speed's rate ``a0`` at
+    its start and ``a1`` at its end): the step ends at an event (θ ≤ 1, where the rate is evaluated
+    anew), or the rate changes sign over it. Checked before the call: most steps have neither."""
+    return th_ev <= 1.0 or (a0 > 0.0 and a1 < 0.0) or (a0 < 0.0 and a1 > 0.0)
+
+
+@njit(cache=True, error_model="numpy", _nrt=False)
 def _extremum(P, tw, tT, M, H, t, y, K, hh, th_ev, ytmp, dtmp):
     """The extremum detector of the observed speed (contact 0 slipping), before the step's event or
     end: ``(θ, kind)``, kind +1 a maximum, −1 a minimum (the state there in ``ytmp``), 0 none."""
@@ -1310,7 +1326,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res):  #
         if _graze(M, y, th_ev, ce, skip):  # take this step again, stuck, not looking for a breakaway
             _rhs(P, tw, tT, M, H, t, y, K, ROW0)
             continue
-        if M[0] != STUCK:
+        if M[0] != STUCK and _may_turn(K[0, SPEED], K[6, SPEED], th_ev):
             th_x, ext = _extremum(P, tw, tT, M, H, t, y, K, hh, th_ev, ytmp, dtmp)
             if ext > 0:
                 slip_max = max(slip_max, ytmp[SPEED])
@@ -1624,7 +1640,7 @@ def flow_steps(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, maxsteps, out, ev)
             if _graze(M, y, th_ev, ce, skip):
                 _rhs(P, tw, tT, M, H, t, y, K, ROW0)
                 continue
-        if M[0] != STUCK:
+        if M[0] != STUCK and _may_turn(K[0, SPEED], K[6, SPEED], th_ev):
             th_x, ext = _extremum(P, tw, tT, M, H, t, y, K, hh, th_ev, ytmp, dtmp)
             if ext < 0:
                 wmin = min(wmin, ytmp[SPEED])
