@@ -1,7 +1,6 @@
-"""The Dormand–Prince 5(4) tableau and its quartic dense output (shared by the delay integrator).
-
-The same coefficients as the event-driven engine's (:mod:`stickslip._kernel.engine`, a template
-that cannot be imported as it is).
+"""The Dormand–Prince 5(4) tableau and its quartic dense output: the one copy, imported by the
+engine (:mod:`stickslip._kernel.engine`) for its steps and by its memory (:mod:`.history`) for the
+stored interpolants.
 """
 
 import numpy as np

@@ -144,7 +144,7 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         ``final_mode`` (n,), the state and mode each run ended in (to continue from).
     """
     base = load_config(config)
-    if getattr(base.spec, "delay_kernel", ""):  # a model with memory: the delay integrator
+    if getattr(base.spec, "delay_kernel", ""):  # a model with memory: point by point, each from its own history
         from ..models.delay_base import run_points_delay
 
         return run_points_delay(base, points, initial=initial, chains=chains, start=start)
