@@ -1213,10 +1213,9 @@ def integrate_memory(P, tw, tT, y0, mode0, G, out_t, out_y, out_o, out_mode, res
     out_t : float64[n]  output times (may be empty); out_y (n, NS), out_o (n, NOUT) and out_mode
         (n, NC: each contact's mode) are filled at those times (left untouched beyond an early stop)
     res : float64[NR]  summary, filled on return (the R layout: :mod:`.layout` and this module)
-    H : float64[:, :]  the memory of a model with ``NHIST > 0`` (:func:`new_memory`, or a memory a
-        run left: the run continues its history, its times shifted to end at t = 0 by
-        :func:`stickslip._kernel.history.shift`); the caller reads the history and the event log
-        from it afterwards. Ignored for a model without memory.
+    H : float64[:, :]  the memory of a model with ``NHIST > 0`` (a fresh :func:`new_memory`); the
+        caller reads the history and the event log from it afterwards. Ignored for a model without
+        memory.
     """
     for i in range(NR):
         res[i] = np.nan

@@ -34,8 +34,7 @@ Counters (row 1): ``HM_COUNT`` steps pushed (absolute index of the next), ``HM_C
 last looked up, ``HM_STATUS`` (``HS_*``, sticky), ``HM_NBP`` breaking points pushed, ``HM_IBP`` the
 next one the delayed argument has not reached, ``HM_LAG`` the lag at the last accepted point,
 ``HM_LAGMIN`` the least lag, ``HM_NLOG`` events logged (beyond ``cap_log``: counted, not kept),
-``HM_CAPBP``, ``HM_CAPLOG``, ``HM_CAP`` the capacities, ``HM_T0`` the time origin the stored
-times are counted from (0; a resumed run's history is shifted so that it restarts at t = 0).
+``HM_CAPBP``, ``HM_CAPLOG``, ``HM_CAP`` the capacities, ``HM_T0`` (reserved: 0).
 """
 
 import numpy as np
