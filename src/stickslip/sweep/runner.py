@@ -145,7 +145,7 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         ended in (to continue from).
     """
     base = load_config(config)
-    if getattr(base.spec, "delay_kernel", ""):  # a model with memory: the delay integrator
+    if getattr(base.spec, "delay_kernel", ""):  # a model with memory: point by point, each from its own history
         from ..models.delay_base import run_points_delay
 
         return run_points_delay(base, points, initial=initial, chains=chains, start=start)
