@@ -21,8 +21,10 @@ demo: $(STAMP)
 test: $(STAMP)
 	$(PY) -m pytest -q
 
+# the engine's speed is compared in the same run with this revision's (before the contact-generic engine)
+BENCH_BASELINE ?= d27a7dd
 bench: $(STAMP)
-	$(PY) benchmarks/engine.py
+	$(PY) benchmarks/engine.py --baseline $(BENCH_BASELINE)
 	$(PY) benchmarks/sweep.py
 
 clean:

@@ -18,6 +18,9 @@ Measured in one run (wall time on all cores, numba cache warm; the compile is ti
 4. The shipped full-scale example: its RPM × WOB map from rest (46 × 31) and its 181-RPM bifurcation
    up and down; one ``simulate`` of it (300 s, 30 001 samples).
 5. A cold compile of the package (fresh numba cache, in a subprocess).
+6. With ``--baseline REV`` (``make bench`` passes the engine's last baseline, ``BENCH_BASELINE``):
+   the kernels of the two maps against that revision's, interleaved in the same run, and their
+   summaries compared exactly (benchmarks/baseline.py).
 
 Not part of the test suite.
 """
@@ -279,6 +282,8 @@ def main(argv=None):
     ap.add_argument("--grid", type=int, default=40, help="Navarro-López map size per axis (default 40)")
     ap.add_argument("--scipy-points", type=int, default=6, help="points of the scipy loop (default 6)")
     ap.add_argument("--quick", action="store_true", help="skip the cold-compile measurement")
+    ap.add_argument("--baseline", metavar="REV", help="also time the kernels against git revision REV's engine, "
+                    "interleaved in this run (benchmarks/baseline.py)")
     args = ap.parse_args(argv)
     import numba
 
@@ -288,6 +293,11 @@ def main(argv=None):
     full_scale()
     if not args.quick:
         cold_compile()
+    if args.baseline:
+        import baseline
+
+        print()
+        baseline.compare(args.baseline)
     return 0
 
 
