@@ -245,3 +245,13 @@ def _interp(pw, pt, pth, psc, nw, nt, nth, nsc, out_w, out_t, out_th, sc, j, f):
     sc[j, 0] = g * psc[0, 0] + f * nsc[0, 0]
     sc[j, 1] = g * psc[0, 1] + f * nsc[0, 1]
     sc[j, 2] = psc[0, 2] if f < 0.5 else nsc[0, 2]
+
+
+def wave_arrays(p):
+    """Per cell Z (N·m·s/rad), per node mud damping d, wall static and sliding torques (N·m)."""
+    Z = np.ascontiguousarray(np.ravel(p.impedance), dtype=float)
+    d = np.ascontiguousarray(np.ravel(p.mud_damping), dtype=float)
+    fs = np.array(np.ravel(p.wall_static), dtype=float)
+    fk = np.array(np.ravel(p.wall_dynamic), dtype=float)
+    fs[-1] = fk[-1] = 0.0  # the bit node's contact is part of the bit's law (P[WS_BIT], P[WD_BIT])
+    return Z, d, fs, fk

@@ -53,7 +53,7 @@ def initial_axial(cfg, p, P, tw, tT):
     "equilibrium"``: rate mode, a drive imposing its speed, and no axial wall friction — block speed
     0 or no wall contact; the sub-node split of a host's balance has no uniform-speed equilibrium
     with unequal axial wall forces)."""
-    from .waves_run import _arrays
+    from .waves import wave_arrays as _arrays
 
     ax = p.axial
     Z, d, _, _ = _arrays(p)
@@ -130,7 +130,7 @@ def _equilibrium(cfg, p, P, tw, tT, Z, d, fk, ig0, state):
 def march_axial(p, P, tw, tT, state, t_out, t_end):
     """Run from ``state`` to ``t_end`` (s), outputs at ``t_out``: ((speed, torque, angle, axial
     speed, tension) rows (m, 5, N + 1), scalars (m, 6))."""
-    from .waves_run import _arrays
+    from .waves import wave_arrays as _arrays
 
     ax = p.axial
     Z, d, _, _ = _arrays(p)

@@ -10,19 +10,9 @@ import numpy as np
 from ..errors import ConfigError
 from . import multi_section as ms
 from . import top_drive as td
-from .waves import M_TD, run
+from .waves import M_TD, run, wave_arrays as _arrays
 
 __all__ = ["simulate_waves", "initial_state", "march"]
-
-
-def _arrays(p):
-    """Per cell Z (N·m·s/rad), per node mud damping d, wall static and sliding torques (N·m)."""
-    Z = np.ascontiguousarray(np.ravel(p.impedance), dtype=float)
-    d = np.ascontiguousarray(np.ravel(p.mud_damping), dtype=float)
-    fs = np.array(np.ravel(p.wall_static), dtype=float)
-    fk = np.array(np.ravel(p.wall_dynamic), dtype=float)
-    fs[-1] = fk[-1] = 0.0  # the bit node's contact is part of the bit's law (P[WS_BIT], P[WD_BIT])
-    return Z, d, fs, fk
 
 
 def _check(cfg, p):
