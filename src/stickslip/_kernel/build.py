@@ -18,6 +18,7 @@ import os
 import sys
 import tempfile
 import threading
+import time
 from pathlib import Path
 
 __all__ = ["engine", "specialise", "KERNEL_NAMES", "DECLARATION"]
@@ -39,18 +40,27 @@ _LOCK = threading.Lock()
 
 
 def _cache_root() -> Path:
-    """Where generated engine modules live: beside this package if writable, else a user cache."""
+    """Where generated engine modules (and numba's cache of them, in ``__pycache__`` beside them)
+    live: ``STICKSLIP_ENGINE_DIR`` if set, else the user cache directory (platformdirs'
+    ``user_cache_path("stickslip")``, or ``$XDG_CACHE_HOME`` / ``~/.cache`` without it) under
+    ``stickslip/engines``; beside this package only if the user cache cannot be written."""
     env = os.environ.get("STICKSLIP_ENGINE_DIR")
     if env:
         return Path(env)
-    local = HERE / "_generated"
     try:
-        local.mkdir(exist_ok=True)
-        if os.access(local, os.W_OK):
-            return local
-    except OSError:
-        pass
-    return Path(os.environ.get("XDG_CACHE_HOME", Path.home() / ".cache")) / "stickslip" / "engines"
+        import platformdirs
+
+        base = platformdirs.user_cache_path("stickslip")
+    except ImportError:
+        base = Path(os.environ.get("XDG_CACHE_HOME") or Path.home() / ".cache") / "stickslip"
+    for folder in (base / "engines", HERE / "_generated"):
+        try:
+            folder.mkdir(parents=True, exist_ok=True)
+            if os.access(folder, os.W_OK):
+                return folder
+        except OSError:
+            pass
+    return Path(tempfile.gettempdir()) / "stickslip-engines"
 
 
 def _digest(kernel) -> str:
@@ -115,15 +125,26 @@ def _write_once(path: Path, text: str):
     os.replace(tmp, path)
 
 
+#: an engine another source generated is deleted once it is this old (s): the user cache is shared by
+#: every checkout and version on the machine, so an engine superseded here may be another's current one
+PRUNE_AGE = 7 * 86400
+
+
 def _prune(folder: Path, prefix: str, keep: str):
-    """Delete the engines (and their numba cache files) this model's older sources generated."""
+    """Delete the engines (and their numba cache files) of this model that other sources generated
+    more than :data:`PRUNE_AGE` ago (the file's mtime: it is written once, never touched after)."""
+    now = time.time()
     for old in folder.glob(f"{prefix}*.py"):
-        if old.stem != keep and len(old.stem) == len(keep):
-            for f in [old, *(folder / "__pycache__").glob(f"{old.stem}.*")]:
-                try:
-                    f.unlink()
-                except OSError:
-                    pass
+        try:
+            if old.stem == keep or len(old.stem) != len(keep) or now - old.stat().st_mtime < PRUNE_AGE:
+                continue
+        except OSError:
+            continue
+        for f in [old, *(folder / "__pycache__").glob(f"{old.stem}.*")]:
+            try:
+                f.unlink()
+            except OSError:
+                pass
 
 
 def _announcer():
