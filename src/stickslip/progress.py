@@ -24,7 +24,13 @@ def shown(progress) -> bool:
     whether stderr is a terminal."""
     if progress is not None:
         return bool(progress)
-    flag = os.environ.get("STICKSLIP_PROGRESS")
+    return flag_or_terminal("STICKSLIP_PROGRESS")
+
+
+def flag_or_terminal(name: str) -> bool:
+    """The environment flag ``name`` if set (anything but "" or "0" is on), else whether stderr is a
+    terminal: the rule for progress lines and the engine's "compiling" line."""
+    flag = os.environ.get(name)
     if flag is not None:
         return flag not in ("", "0")
     try:

@@ -194,13 +194,9 @@ def _model_of(module: str) -> str:
 
 
 def _announcing() -> bool:
-    flag = os.environ.get("STICKSLIP_ANNOUNCE")
-    if flag is not None:
-        return flag not in ("", "0")
-    try:
-        return sys.stderr.isatty()
-    except (AttributeError, ValueError):
-        return False
+    from ..progress import flag_or_terminal
+
+    return flag_or_terminal("STICKSLIP_ANNOUNCE")
 
 
 _LISTENER = []
