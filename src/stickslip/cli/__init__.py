@@ -133,24 +133,25 @@ def main(argv=None) -> int:
         if mine:
             signal.signal(signal.SIGTERM, old)
     if argv is None and code in (130, 128 + signal.SIGTERM):
-        _exit_now_if_abandoned(code)
+        _exit_now(code)
     return code
 
 
-def _exit_now_if_abandoned(code):
-    """An interrupted simulate leaves its compiled run going on a worker thread (it cannot be
-    stopped); the process then exits at once, as a program (``argv is None``), without waiting for
-    the interpreter's seconds-long teardown around that thread. Everything was cleaned up already."""
-    import os
-    import threading
+def _exit_now(code):
+    """An interrupted program (``argv is None``) exits at once, without the interpreter's teardown.
 
-    if any(t.name == "stickslip-simulate" and t.is_alive() for t in threading.enumerate()):
-        for stream in (sys.stdout, sys.stderr):
-            try:
-                stream.flush()
-            except (OSError, ValueError):
-                pass
-        os._exit(code)
+    What was finished is on disk already (checkpoint blocks and outputs are written atomically), but
+    compiled runs may still be going on worker threads (they cannot be stopped): the teardown would
+    wait for them, and tearing down numba's and llvmlite's native objects after an interrupt has
+    crashed the process ("double free", SIGABRT instead of exit status 130)."""
+    import os
+
+    for stream in (sys.stdout, sys.stderr):
+        try:
+            stream.flush()
+        except (OSError, ValueError):
+            pass
+    os._exit(code)
 
 
 def _empty_option(parser, args):
