@@ -164,15 +164,24 @@ def reference_run(config, t_end, t_eval=None, *, rtol=1e-12, y0=None) -> Referen
             def peak(t, y, rhs=rhs):
                 return rhs(t, y)[2]
             peak.terminal, peak.direction = False, -1
-            events = [switch, peak]
+
+            def trough(t, y, rhs=rhs, s=s):  # the slipping speed's least values: see _missed_stop
+                return s * rhs(t, y)[2]
+            trough.terminal, trough.direction = False, 1
+            events = [switch, peak, trough]
         sol = solve_ivp(rhs, (t, t_end), y, method="DOP853", rtol=rtol, atol=atol, events=events,
-                        dense_output=pending.size > 0, max_step=max_step)
+                        dense_output=True, max_step=max_step)
         if sol.status < 0:
             raise RuntimeError(f"reference: DOP853 failed at t = {sol.t[-1]:g} s: {sol.message}")
-        if s > 0:
-            maxima += [(te, ye[2]) for te, ye in zip(sol.t_events[1], sol.y_events[1])]
         stopped = sol.status == 1 and sol.t_events[0].size > 0
         t_stop = sol.t_events[0][0] if stopped else sol.t[-1]
+        if s != 0:
+            t_miss = missed_stop(sol, s, t_stop, iw=2, k=2)
+            if t_miss is not None:
+                stopped, t_stop = True, t_miss
+                sol.t_events[0], sol.y_events[0] = np.array([t_miss]), sol.sol(t_miss)[None, :]
+        if s > 0:
+            maxima += [(te, ye[2]) for te, ye in zip(sol.t_events[1], sol.y_events[1]) if te <= t_stop]
         take = pending[pending <= t_stop]
         if take.size:
             pending = pending[take.size:]
@@ -195,6 +204,26 @@ def reference_run(config, t_end, t_eval=None, *, rtol=1e-12, y0=None) -> Referen
     return Reference(time=_cat(ts, (0,)), y=_cat(ys, (0, 5)), mode=_cat(ms, (0,)).astype(int),
                      breakaways=np.array(breaks).reshape(-1, 3), maxima=np.array(maxima).reshape(-1, 2),
                      final=y, final_mode=s, t_final=t)
+
+
+def missed_stop(sol, s, t_stop, *, iw, k):
+    """The time the slipping speed ``s y[iw]`` first reached zero before ``t_stop`` where the stop
+    event missed it, or None. A shallow dip below zero and back within one step shows no sign change
+    at the step's ends, so the event function never sees it; the least value of the dip is an event
+    of its own (event ``k``: ``s y[iw]'`` crossing zero upwards), and a negative least value means a
+    missed stop, then located on the dense output between the last step point still slipping and
+    the dip. Shared by the multi-section reference."""
+    from scipy.optimize import brentq
+
+    for te in sol.t_events[k]:
+        if te > t_stop:
+            return None
+        if s * sol.sol(te)[iw] < 0.0:
+            steps = sol.t[sol.t < te]
+            ahead = [tk for tk in steps if s * sol.sol(tk)[iw] > 0.0]
+            lo = ahead[-1] if ahead else sol.t[0]
+            return brentq(lambda tt: s * sol.sol(tt)[iw], lo, te, xtol=1e-15, rtol=4 * np.finfo(float).eps)
+    return None
 
 
 def _cat(parts, shape):

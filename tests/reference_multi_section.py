@@ -25,7 +25,7 @@ import numpy as np
 from scipy.integrate import solve_ivp
 
 import stickslip
-from reference import _friction
+from reference import _friction, missed_stop
 
 
 def _drive(cfg, p):
@@ -142,11 +142,21 @@ def _event_driven(rhs_for, hold_for, limit, iw, y, s, t_eval, rtol, atol):
                 return s * y[iw]
             switch.direction = -1
         switch.terminal = True
-        sol = solve_ivp(rhs_for(s), (t, t_eval[-1]), y, method="DOP853", rtol=rtol, atol=atol, events=[switch],
+        events = [switch]
+        if s != 0:
+            def trough(t, y, s=s, rhs=rhs_for(s)):  # a shallow dip below zero: see reference.missed_stop
+                return s * rhs(t, y)[iw]
+            trough.terminal, trough.direction = False, 1
+            events.append(trough)
+        sol = solve_ivp(rhs_for(s), (t, t_eval[-1]), y, method="DOP853", rtol=rtol, atol=atol, events=events,
                         dense_output=True)
         assert sol.status >= 0, sol.message
         stopped = sol.status == 1
         t_stop = sol.t_events[0][0] if stopped else sol.t[-1]
+        t_miss = missed_stop(sol, s, t_stop, iw=iw, k=1) if s != 0 else None
+        if t_miss is not None:
+            stopped, t_stop = True, t_miss
+            sol.t_events[0], sol.y_events[0] = np.array([t_miss]), sol.sol(t_miss)[None, :]
         take = t_eval[(t_eval >= t) & (t_eval <= t_stop)] if not out else t_eval[(t_eval > t) & (t_eval <= t_stop)]
         out.append(sol.sol(take).T)
         modes.append(np.full(take.size, s))

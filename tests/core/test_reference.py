@@ -76,3 +76,28 @@ def test_results_do_not_depend_on_output_step():
     # common samples are identical: the steps do not depend on where output is asked for
     np.testing.assert_allclose(a.bit_speed.sel(time=b.time, method="nearest").values, b.bit_speed.values,
                                rtol=0, atol=1e-12)
+
+
+def test_reference_sees_a_stop_in_a_shallow_dip():
+    """Near the end of the full-scale stick-slip branch the slipping bit's speed dips below zero
+    and back within one DOP853 step, so the stop event, which only sees sign changes at a step's
+    ends, missed it (at 149.97701 rpm and rtol 1e-11 the run went on slipping at -5e-4 rad/s). The
+    dip's least value is an event of its own: every speed below the branch's end now stops, at rtol
+    1e-11 as at 1e-13, at the same time; the next speeds up do not."""
+    import math
+    from pathlib import Path
+
+    cfg = ss.load_config(Path(__file__).resolve().parents[2] / "examples" / "full_scale.toml")
+    f = cfg.params.friction
+    for rpm, stops in ((149.97701, True), (149.9772, True), (149.97735, True), (149.97736, False)):
+        w = rpm * math.pi / 30
+        c = cfg.replace({"top_drive.speed": w})
+        p = c.params
+        y0 = [0.0, (f.wob * f.radius * f.static_coefficient - p.string_damping * w) / p.stiffness, 1e-12, w, 0.0]
+        t_stop = []
+        for rtol in (1e-11, 1e-13):
+            ref = reference_run(c, 8.0, y0=y0, rtol=rtol)
+            assert (len(ref.breakaways) > 0) is stops, (rpm, rtol)
+            t_stop.append(ref.breakaways[0, 0] if stops else np.nan)
+        if stops:
+            assert abs(t_stop[0] - t_stop[1]) < 1e-7

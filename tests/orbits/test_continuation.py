@@ -109,14 +109,13 @@ def _stops_again(cfg, y_break):
     return len(ref.breakaways) > 0
 
 
-@pytest.mark.xfail(reason="issue 24 §3.1 still open: the spurious fold is gone (stick-slip orbits' multipliers in "
-                          "saltation form), but the end located by forward iteration (149.97735740 rpm) lies ~1e-9 rpm "
-                          "past the end by the scipy reference's stops-again criterion", strict=False)
 def test_stick_slip_ends_where_the_brute_force_engine_loses_it():
     """The speed-driven stick-slip branch ends where its stick phase shrinks to nothing: no fold
     (the stick phase forgets the state, so the orbit is unique at each speed), an end point that is
-    a stable orbit that sticks (multiplier 0), located at the exact end to 1e-5 rpm (the scipy
-    reference from the breakaway state stops again there and does not 1e-5 rpm above it)."""
+    a stable orbit that sticks (multiplier 0), located at the exact end to 1e-6 rpm: the scipy
+    reference from the breakaway state stops again there and does not 1e-6 rpm above it. (Measured:
+    the reference's own end lies 1e-8 to 3e-8 rpm above the located one, at rtol 1e-12 and 1e-13;
+    the slip's least speed grazes zero there, changing by 1.5 rad/s per rpm.)"""
     cfg = ss.load_config(FULL)
     ds = ss.continuation(cfg, "top_drive.speed", "140 rpm", "155 rpm")
     assert "fold" not in set(ds.special_kind.values)
@@ -125,7 +124,7 @@ def test_stick_slip_ends_where_the_brute_force_engine_loses_it():
     at = ds.isel(point=int(np.argmin(np.abs(ds["top_drive.speed"].values - end[0]) + (ds.kind.values != "periodic"))))
     assert at.stable and at.stick_fraction > 0 and at.multiplier < 1e-6
     wb = cfg.params.friction.wob * cfg.params.friction.radius * cfg.params.friction.static_coefficient
-    for w, stops in ((end[0], True), (end[0] + 1e-5 * math.pi / 30, False)):
+    for w, stops in ((end[0], True), (end[0] + 1e-6 * math.pi / 30, False)):
         c = cfg.replace({"top_drive.speed": w})
         p = c.params
         y_break = [0.0, (wb - p.string_damping * w) / p.stiffness, 0.0, w]

@@ -400,7 +400,9 @@ def _damping(cfg, k, J1_):
     if _either(cfg, "damping.string", ("damping.structural_damping_ratio",), "structural damping"):
         Cs_ = cfg.get("damping.string")
     else:
-        Cs_ = 2.0 * cfg.get("damping.structural_damping_ratio", 0.0) * np.sqrt(np.maximum(k * J1_, 0.0))
+        xi = cfg.get("damping.structural_damping_ratio", 0.0)
+        # no ratio, no damping (also where k·J1 is not finite: the record's validation names that field)
+        Cs_ = 2.0 * xi * np.sqrt(np.maximum(k * J1_, 0.0)) if xi else 0.0
     return C1_, Cs_
 
 
