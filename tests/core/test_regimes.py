@@ -136,6 +136,22 @@ def test_growing_oscillation_is_a_runaway_in_runs_and_sweeps(path, gains):
     assert np.isnan(ds.attrs["steady_period"]) and np.isnan(swept["period"][0])
 
 
+@pytest.mark.parametrize("path,gains", [(AARSNES_2DOF, (-3000.0, 1e4)), (REPO / "examples" / "full_scale.toml", (-1000.0, 100.0))])
+def test_growing_oscillation_that_never_sticks_is_a_runaway(path, gains):
+    """The slip-phase side of the trend test: with a WOB of 1 N the bit never holds (its static
+    torque is 0.12 N·m), so the unstable drive's oscillation grows through zero speed in both
+    directions without a stick; it is a runaway in ``simulate`` and the sweep engine alike."""
+    cfg = linear_drive(path, gains).replace({"bit.wob": "1 N"})
+    assert not ss.linear_stability(cfg)["stable"]
+    ds = ss.simulate(cfg)
+    t, w, stuck = ds.time.values, ds.bit_speed.values, ds.stuck.values
+    assert not stuck[1:].any() and (w < 0).any() and (w > 0).any()  # reverses, never sticks after the start
+    assert np.abs(w[t > 250.0]).max() > 1e3 * np.abs(w[(t > 100.0) & (t < 150.0)]).max()  # it does grow
+    swept = run_points(cfg, [{}])
+    assert ds.attrs["status"] == "not converged: runaway" == swept["status"][0]
+    assert ds.attrs["steady_regime"] == "unknown" == swept["regime"][0]
+
+
 @pytest.mark.parametrize("path,gains,status", [
     (AARSNES_2DOF, (1000.0, 1e6), "converged"),  # a stick-slip limit cycle
     (AARSNES_2DOF, (0.0, 1e5), "not converged"),  # stick-slip, not yet periodic at 300 s
