@@ -212,7 +212,7 @@ def test_aarsnes_shor_well_off_bottom_z_torque_with_the_static_drop():
     assert swing < 5.0 and mean == pytest.approx(60.0, abs=1.0)
 
 
-def test_cli_simulate_runs_the_wave_solver_and_sweeps_refuse_it(tmp_path, capsys):
+def test_cli_simulate_runs_the_wave_solver_and_continuation_refuses_it(tmp_path, capsys):
     from stickslip.cli import main
 
     cfg = ss.load_config("aarsnes_shor_well_a.toml").replace(
@@ -228,7 +228,7 @@ def test_cli_simulate_runs_the_wave_solver_and_sweeps_refuse_it(tmp_path, capsys
     with xr.open_dataset(out) as ds:
         assert ds.attrs["method"] == "characteristics" and ds.string_speed.shape[1] == cfg.params.elements + 1
     with pytest.raises(ss.ConfigError, match="dynamics.method"):
-        ss.stick_slip_map(cfg, x=("top_drive.speed", "40rpm:60rpm:2"), y=("bit.wob", "0kN:10kN:2"))
+        ss.continuation(cfg, "top_drive.speed", "40 rpm", "60 rpm")
 
 
 def test_steady_rotation_in_a_straight_inclined_hole_takes_the_torque_and_drag_closed_form():

@@ -324,8 +324,10 @@ def kernel(record):
     if getattr(record, "method", "lumped") == "characteristics":
         from ..errors import ConfigError
 
-        raise ConfigError("dynamics.method", "'characteristics' runs through simulate only: sweeps, maps, "
-                                             "bifurcation and stability use the event-driven engine (method = 'lumped')")
+        raise ConfigError("dynamics.method", "'characteristics' runs simulate and sweeps from each point's own "
+                                             "initial state (maps, bifurcation from rest, sensitivity): continuation, "
+                                             "up/down sweeps, basins and stability use the event-driven engine "
+                                             "(method = 'lumped')")
     n = int(record.elements)
     tag, constants = record.drive.kernel_constants(2 * n + 2)
     return specialise(sys.modules[__name__], f"n{n}_{tag}",

@@ -125,15 +125,38 @@ def _axial_variables(ds, p, out, SC):
 
 
 def _summary(t, w, stuck, duration, sampled_metrics, severity):
-    """The steady_* attributes from the run's second half (the wave solver detects no steady state:
-    status "not converged", the metrics sampled on ``steady_window``)."""
+    """The steady_* attributes from the run's second half, sampled (the wave solver locates no
+    events): ``status`` "converged" when that half is steady (the bit speed within 1e-6 of its mean
+    over its last quarter) or a periodic stick-slip (at least four breakaway intervals, all equal
+    within 1e-3 of the period or two output steps), else "not converged"."""
     window = (0.5 * duration, duration)
     m = sampled_metrics(t, w, stuck, window)
     ok = np.isfinite(w).all()
-    return {"status": "not converged" if ok else "failed: non-finite state", "steady_regime": m["regime"],
+    status = ("failed: non-finite state" if not ok else
+              "converged" if _settled(t, w, stuck, window, m["regime"]) else "not converged")
+    return {"status": status, "steady_regime": m["regime"],
             "steady_period": float(m["period"]), "steady_bit_speed_max": float(m["bit_speed_max"]),
             "steady_bit_speed_min": float(m["bit_speed_min"]), "steady_bit_speed_mean": float(m["bit_speed_mean"]),
             "steady_stick_fraction": float(m["stick_fraction"]), "steady_start": window[0],
             "steady_window": f"{window[0]:g}-{window[1]:g} s (sampled)",
             "steady_severity": float(severity(m["regime"], m["bit_speed_max"], m["bit_speed_min"],
                                               m["bit_speed_mean"])), "n_steps": 0}
+
+
+def _settled(t, w, stuck, window, regime):
+    """Whether the sampled second half is a steady state (see :func:`_summary`)."""
+    if regime == "steady":
+        late = w[t >= window[0] + 0.5 * (window[1] - window[0])]
+        return late.size > 1 and float(np.ptp(late)) <= 1e-6 * max(abs(float(np.mean(late))), 1e-300)
+    if regime == "stuck":
+        return bool(np.all(stuck[t >= window[0]]))
+    if regime != "stick-slip":
+        return False
+    sel = t >= window[0]
+    ts, st = t[sel], np.asarray(stuck[sel], bool)
+    breaks = ts[1:][st[:-1] & ~st[1:]]
+    if breaks.size < 5:
+        return False
+    gaps = np.diff(breaks)
+    step = float(t[1] - t[0]) if t.size > 1 else 0.0
+    return float(np.ptp(gaps)) <= max(1e-3 * float(np.mean(gaps)), 2.0 * step)

@@ -145,6 +145,10 @@ def run_points(config, points, *, initial="rest", chains=None, start=None) -> di
         ended in (to continue from).
     """
     base = load_config(config)
+    from ..models.waves_points import is_wave_config, run_points_waves
+
+    if is_wave_config(base):  # the wave solver: each point a run from its own initial state
+        return run_points_waves(base, points, initial=initial, chains=chains, start=start)
     if getattr(base.spec, "delay_kernel", ""):  # a model with memory: point by point, each from its own history
         from ..models.delay_base import run_points_delay
 
