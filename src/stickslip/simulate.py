@@ -38,7 +38,7 @@ def summary_attrs(res) -> dict:
     return out
 
 
-def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
+def simulate(config, *, output_from=0.0, normal_force=None, progress=False, start=None):
     """Integrate one run of a model config with exact stick/slip events.
 
     Parameters
@@ -57,6 +57,11 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
         config's ``bit.wob``, and scaled by N(t)/``bit.wob``. A driven run is not autonomous: it
         runs to its end and is never declared steady (status ``not converged``; the
         ``steady_*`` metrics are those of its last cycles). Default: the constant ``bit.wob``.
+    start : xarray.Dataset or (state, mode, history), optional
+        A model with memory (``rgd``) only: continue a previous run — its dataset, whose
+        ``final_state``, ``final_mode`` and ``final_history`` it starts from at t = 0 (the bit
+        angle restarting at zero, the history shifted with it), with this config's parameters:
+        what a continuation sweep's next point does (:mod:`stickslip.models.delay_carry`).
     progress : bool or None
         Show a progress bar on stderr when the run takes longer than a few seconds (None: when
         stderr is a terminal). Default False.
@@ -99,17 +104,28 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False):
     n = t.size
     P, tw, tT = pack(p)
     eng = model.engine_for(p)
+    y0, m0, H = np.zeros(eng.NS), 0, None
+    if start is not None:
+        if not memory:
+            raise ConfigError("start", f"model '{cfg.model}' has no memory: start continues a run of a delay model (rgd)")
+        from .models.delay_base import start_of
+        from .models.delay_carry import memory_from, start_state
+
+        state, mode, hist = start_of(start)
+        y0, m0 = start_state(eng, P, state, mode)
+        H = memory_from(eng, hist)
+        G[L.G_INIT] = L.INIT_GIVEN
     if G[L.G_INIT] == L.INIT_EQUILIBRIUM and not eng.steady_rotation(P, tw, tT, np.zeros(eng.NS)):
         raise ConfigError("simulation.initial", "'equilibrium' asked for, but no steady rotation exists at this operating point")
     Y = np.full((n, eng.NS), np.nan)
     O = np.full((n, eng.NOUT), np.nan)
     md = np.full((n, eng.NC), np.nan)
     res = np.empty(eng.NR)
-    args = (P, tw, tT, np.zeros(eng.NS), 0, G, t, Y, O, md, res)
+    args = (P, tw, tT, y0, m0, G, t, Y, O, md, res)
     if memory:  # its history and event log are the run's memory H
         from .models.delay_base import memory_dataset
 
-        H = eng.new_memory()
+        H = eng.new_memory() if H is None else H
         _integrate(eng.integrate_memory, (*args, H), md, duration, progress)
         return memory_dataset(cfg, t, Y, O, md, res, H)
     _integrate(eng.integrate, args, md, duration, progress)

@@ -195,10 +195,10 @@ def test_stability_boundary_is_where_the_rightmost_root_crosses():
 
 @pytest.mark.parametrize("argv", [
     ["continuation", str(RGD), "--vary", "top_drive.speed", "--from", "20rpm", "--to", "60rpm"],
-    ["bifurcation", str(RGD), "--vary", "top_drive.speed", "--values", "20rpm:60rpm:3", "--initial", "both"],
 ])
 def test_analyses_that_need_a_carried_state_refuse_in_one_line(capsys, argv):
-    """Shooting, continuation and continuation sweeps do not carry the history: a one-line refusal."""
+    """Shooting and continuation of periodic orbits do not carry the history: a one-line refusal.
+    (Continuation sweeps do: tests/sweep/test_rgd_continuation.py.)"""
     rc = main(argv)
     err = capsys.readouterr().err.strip()
     assert rc == 2 and len(err.splitlines()) == 1 and ("model" in err or "initial" in err)

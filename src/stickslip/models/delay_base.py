@@ -26,8 +26,8 @@ import numpy as np
 from ..errors import ConfigError
 from .base import Model
 
-__all__ = ["DelayModel", "register_delay", "memory_dataset", "run_delay", "run_points_delay", "refuse_delay_model",
-           "DELAY_STATUS", "run_memory"]
+__all__ = ["DelayModel", "register_delay", "memory_dataset", "run_delay", "run_point", "run_points_delay",
+           "refuse_delay_model", "DELAY_STATUS", "run_memory"]
 
 #: a delay run's status (``res[0]``) → the run's ``status``
 DELAY_STATUS = ("finished", "failed: too many steps", "failed: step size underflow", "failed: non-finite state",
@@ -124,10 +124,12 @@ def reported(model, R, md, H):
     return mrep, (times, kinds, modes), res
 
 
-def run_memory(eng, P, rtol, t_end, max_steps, init, out_t, out_y, out_o, H=None, tw=None, tT=None):
+def run_memory(eng, P, rtol, t_end, max_steps, init, out_t, out_y, out_o, H=None, tw=None, tT=None, y0=None,
+               mode0=None):
     """One run of a model with memory on the engine: ``(R, modes, H)`` — the engine's summary, the
     contacts' modes at the output times (NaN where not recorded), and the memory (its history and
-    event log; ``H`` given: the run continues it)."""
+    event log; ``H`` given: the run continues it, from ``y0`` and contact 0 in ``mode0`` with
+    ``init = INIT_GIVEN``: :mod:`.delay_carry`)."""
     from .._kernel import codes as C
     from .._kernel import layout as L
 
@@ -140,7 +142,8 @@ def run_memory(eng, P, rtol, t_end, max_steps, init, out_t, out_y, out_o, H=None
     R = np.empty(eng.NR)
     tw = np.zeros(0) if tw is None else tw
     tT = np.zeros(0) if tT is None else tT
-    eng.integrate_memory(P, tw, tT, np.zeros(eng.NS), C.AUTO, G, out_t, out_y, out_o, md, R, H)
+    y0 = np.zeros(eng.NS) if y0 is None else np.asarray(y0, float)
+    eng.integrate_memory(P, tw, tT, y0, C.AUTO if mode0 is None else int(mode0), G, out_t, out_y, out_o, md, R, H)
     return R, md, H
 
 
@@ -189,6 +192,25 @@ def _fractions(ev, t0, t1, col, value):
     return total / (t1 - t0) if t1 > t0 else math.nan
 
 
+#: the longest cycle recognised, in breakaways (as the engine's MAXLAG for a model without memory)
+MAXLAG = 6
+
+
+def cycle_lag(breaks, tol, maxlag=MAXLAG):
+    """The least p ≤ ``maxlag`` for which the intervals between the breakaways ``breaks`` repeat
+    with lag p over the last three cycles (each of the p phases varying by at most ``tol`` s across
+    them: for p = 1 the last three intervals), or 0. A delay equation's stick-slip is often a
+    period-2 or period-4 cycle of breakaways, none of whose periods is the delay."""
+    d = np.diff(np.asarray(breaks, float))
+    for p in range(1, maxlag + 1):
+        if d.size < 3 * p:
+            break
+        last = d[-3 * p:].reshape(3, p)
+        if np.all(np.ptp(last, axis=0) <= tol):
+            return p
+    return 0
+
+
 def delay_summary(model, ev, t, w, res, *, stuck=(0, 0), lifted=(1, 2), window=0.5) -> dict:
     """The steady-state metrics of a delay run over its last ``window`` share of time: ``regime``
     (``bit bounce`` if the bit lifts off, ``stick-slip`` if it sticks, ``stuck``, ``steady`` if no
@@ -221,7 +243,10 @@ def delay_summary(model, ev, t, w, res, *, stuck=(0, 0), lifted=(1, 2), window=0
     else:
         regime = "oscillating"
     period = float(np.mean(np.diff(breaks))) if breaks.size > 1 else math.nan
-    periodic = breaks.size > 3 and np.ptp(np.diff(breaks[-4:])) <= 1e-3 * period
+    lag = cycle_lag(breaks, 1e-3 * period)
+    periodic = lag > 0
+    if lag > 1:  # a cycle of `lag` breakaways: its period is their intervals' sum
+        period = float(np.sum(np.diff(breaks)[-lag:]))
     if not status.startswith("failed"):
         status = "converged" if regime in ("steady", "stuck") or periodic else "not converged"
     out.update({"status": status, "regime": regime, "period": period if regime in ("stick-slip", "bit bounce") else math.nan,
@@ -251,6 +276,7 @@ def memory_dataset(cfg, t, Y, O, md, R, H):
     data["event_kind"] = (("event",), names, {"long_name": "switching function (initial: the starting modes)"})
     for c, name in enumerate(model.mode_names[:modes.shape[1]]):
         data[f"event_{name}"] = (("event",), modes[:, c], {"long_name": f"{name.replace('_', ' ')} after the switch"})
+    data.update(_final_variables(cfg, R, H, res))
     ds = xr.Dataset(data, coords={"time": ("time", t, {"units": "s", "long_name": "time"})})
     ds.attrs.update({"model": cfg.model, "config": cfg.to_toml(), "rtol": float(cfg.get("simulation.rtol"))})
     ds.attrs.update(model.attrs(p))
@@ -261,44 +287,160 @@ def memory_dataset(cfg, t, Y, O, md, R, H):
     return tag(ds, "run")
 
 
-def _point(base, changes):
-    """One sweep point of a delay model: its summary (the keys of :data:`stickslip.sweep.runner.OUTPUTS`)."""
+def run_point(cfg, t_out, *, start=None, initial=None):
+    """One run of a delay model's config recording at ``t_out`` (s), from its ``simulation.initial``
+    (or ``initial``), or continuing a predecessor: ``start = (state, mode, carried history)``
+    (:mod:`.delay_carry`). Returns ``(Y, O, M, events, res, final)`` as :func:`run_delay`, plus
+    ``final``: the run's ``(state, mode, carried history)`` to continue from (None if it failed)."""
+    from .._kernel import layout as L
+    from .delay_carry import carry, memory_from, start_state
+
+    model = cfg.spec
+    eng = model.engine
+    P = model.pack(cfg.params, 1)[0][0]
+    t_out = np.asarray(t_out, float)
+    Y, O = np.full((t_out.size, eng.NS), np.nan), np.full((t_out.size, eng.NOUT), np.nan)
+    H = y0 = mode0 = None
+    if start is None:
+        init = L.INIT_EQUILIBRIUM if (initial or cfg.get("simulation.initial")) == "equilibrium" else L.INIT_REST
+    else:
+        y0, mode0 = start_state(eng, P, start[0], start[1])
+        H, init = memory_from(eng, start[2]), L.INIT_GIVEN
+    R, md, H = run_memory(eng, P, float(cfg.get("simulation.rtol")), float(cfg.get("simulation.duration")),
+                          20_000_000, init, t_out, Y, O, H, y0=y0, mode0=mode0)
+    mrep, ev, res = reported(model, R, md, H)
+    M = np.zeros((t_out.size, mrep.shape[1]), np.int64)
+    ok = np.isfinite(md[:, 0])
+    M[ok] = mrep[ok]
+    final = None
+    if int(res[0]) == 0:
+        y = R[L.R_Y:L.R_Y + eng.NS].copy()
+        final = (y, int(R[L.R_MODE]), carry(model.kernel, P, H, y, float(R[L.R_T])))
+    return Y, O, M, ev, res, final
+
+
+def _final_variables(cfg, R, H, res):
+    """A run's end, to continue from (``simulate(cfg, start=ds)``; none if the run failed):
+    ``final_state`` (the engine's states), ``final_mode`` (contact 0) and ``final_history`` (the
+    carried history, :mod:`.delay_carry`)."""
+    from .._kernel import layout as L
+    from .delay_carry import carry
+
+    if int(res[0]) != 0:
+        return {}
+    ns = cfg.spec.engine.NS
+    y = np.asarray(R[L.R_Y:L.R_Y + ns], float).copy()
+    P = cfg.spec.pack(cfg.params, 1)[0][0]
+    C = carry(cfg.spec.kernel, P, H, y, float(R[L.R_T]))
+    return {"final_state": (("state",), y, {"long_name": "state at the end of the run (the engine's order)"}),
+            "final_mode": ((), int(R[L.R_MODE]), {"long_name": "mode of contact 0 at the end of the run"}),
+            "final_history": (("history_row", "history_column"), C,
+                              {"long_name": "the history a continuation starts from (stickslip.models.delay_carry)"})}
+
+
+def start_of(start):
+    """``(state, mode, history)`` of a ``start``: a run dataset of a model with memory (its
+    ``final_*`` variables), or such a triple."""
+    if hasattr(start, "data_vars"):
+        if "final_history" not in start:
+            raise ConfigError("start", "this run dataset holds no final state and history to continue from "
+                                       "(its run failed, or its model has no memory)")
+        return (start["final_state"].values, int(start["final_mode"].values), start["final_history"].values)
+    try:
+        state, mode, hist = start
+    except (TypeError, ValueError):
+        raise ConfigError("start", "expected a run dataset or (state, mode, history)") from None
+    return np.asarray(state, float), int(mode), np.asarray(hist, float)
+
+
+def _point(base, changes, start=None):
+    """One sweep point of a delay model: ``(summary, final)`` — its summary (the keys of
+    :data:`stickslip.sweep.runner.OUTPUTS`) over the last half of its run, and its final state and
+    history (None if failed).
+
+    A point not converged after ``simulation.duration`` D goes on, up to ``simulation.max_time``
+    (default D: no more), in segments that continue the run exactly (state and history carried)
+    and double it each time (D, 2D, 4D … in total): each is the last half of the run so far, and
+    is judged whole — a cycle of several breakaways needs three of its periods in view."""
     from ..errors import StickSlipError
 
     try:
         cfg = base.replace(changes) if changes else base
         duration, dt = float(cfg.get("simulation.duration")), float(cfg.get("simulation.output_step"))
-        t = np.arange(math.ceil(0.5 * duration / dt), math.floor(duration / dt * (1 + 1e-12)) + 1) * dt
-        Y, O, M, ev, res = run_delay(cfg, t)
+        t_max = cfg.get("simulation.max_time")
+        t_max = duration if t_max is None else max(float(t_max), duration)
+        initial = None
+        if isinstance(start, str):  # a chain's seed: "rest", "equilibrium", or "stable" (steady drilling if stable)
+            initial = start if start != "stable" else ("equilibrium" if _stable(cfg) else "rest")
+            start = None
+        seg, window, elapsed = cfg, 0.5, 0.0
+        while True:
+            length = float(seg.get("simulation.duration"))
+            t = np.arange(math.ceil((1 - window) * length / dt), math.floor(length / dt * (1 + 1e-12)) + 1) * dt
+            Y, O, M, ev, res, final = run_point(seg, t, start=start, initial=initial)
+            elapsed += float(res[1])
+            omega = cfg.spec.variables(cfg.params, Y, O, M)["bit_speed"]
+            out = delay_summary(cfg.spec, ev, t, omega, res, window=window)
+            more = min(elapsed, t_max - elapsed)
+            if out["status"] != "not converged" or final is None or more <= 1e-9 * t_max:
+                break
+            seg, window, start = cfg.replace({"simulation.duration": more}), 1.0, final
     except StickSlipError as exc:
-        return {"status": f"failed: {exc}", "regime": "unknown"}
-    omega = cfg.spec.variables(cfg.params, Y, O, M)["bit_speed"]
-    out = delay_summary(cfg.spec, ev, t, omega, res)
-    out["time_to_steady"] = 0.5 * float(res[1])
-    return out
+        return {"status": f"failed: {exc}", "regime": "unknown"}, None
+    out["time_to_steady"] = elapsed - window * float(res[1])
+    return out, final
+
+
+def _stable(cfg):
+    """Steady drilling exists at the config's operating point and is linearly stable."""
+    try:
+        return bool(cfg.spec.stability(cfg, boundary=False)["stable"])
+    except TypeError:
+        return bool(cfg.spec.stability(cfg)["stable"])
 
 
 def run_points_delay(base, points, *, initial="rest", chains=None, start=None) -> dict:
-    """:func:`stickslip.sweep.runner.run_points` for a delay model: every point from its config's own
-    ``simulation.initial`` (rest, or steady drilling), on threads. No continuation along a sweep:
-    the state of a delay model is its history, which a chain does not carry (refused)."""
+    """:func:`stickslip.sweep.runner.run_points` for a delay model, on threads: every point from its
+    config's own ``simulation.initial`` (rest, or steady drilling), or along ``chains`` from the
+    previous point's final state **and history** (:mod:`.delay_carry`; after a failed point, from
+    its own initial state). ``start`` (per point, None, a seed string or a predecessor's ``(state,
+    mode, history)``) starts a chain's first point. Besides the outputs, ``final_state``,
+    ``final_mode``, and for the last point of each chain ``final_history`` /
+    ``final_history_offsets`` (the carried histories, ragged: :func:`.delay_carry.pack_ragged`)."""
     from concurrent.futures import ThreadPoolExecutor
 
     from ..sweep.runner import OUTPUTS
     from ..sweep.threads import n_threads
+    from .delay_carry import pack_ragged
 
-    if chains is not None or (start is not None and any(s is not None for s in start)):
-        raise ConfigError("initial", f"model '{base.model}' has memory (a history), which sweeps do not carry "
-                                     "from point to point: sweep it with initial 'rest' (each point from "
-                                     "its config's simulation.initial)")
-    base.spec.engine  # compile (or load) once, before the threads
-    with ThreadPoolExecutor(max_workers=n_threads()) as pool:
-        rows = list(pool.map(lambda ch: _point(base, ch), points))
     n = len(points)
+    start = [None] * n if start is None else list(start)
+    if len(start) != n:
+        raise ValueError("start must have one entry per point")
+    runs = [[i] for i in range(n)] if chains is None else [list(c) for c in chains]
+    eng = base.spec.engine  # compile (or load) once, before the threads
+
+    def chain(idx):
+        out, prev = [], start[idx[0]]
+        for i in idx:
+            row, final = _point(base, points[i], prev)
+            out.append((i, row, final))
+            prev = final
+        return out
+
+    rows, finals = [None] * n, [None] * n
+    with ThreadPoolExecutor(max_workers=n_threads()) as pool:
+        for done in pool.map(chain, runs):
+            for i, row, final in done:
+                rows[i], finals[i] = row, final
     out = {k: (np.array([r.get(k, "") for r in rows], dtype=object).astype(str) if k in ("regime", "status")
                else np.array([float(r.get(k, math.nan)) for r in rows])) for k in OUTPUTS}
-    out["final_state"] = np.full((n, 0), np.nan)
-    out["final_mode"] = np.full(n, np.nan)
+    out["final_state"] = np.array([f[0] if f is not None else np.full(eng.NS, np.nan) for f in finals]).reshape(n, eng.NS)
+    out["final_mode"] = np.array([f[1] if f is not None else np.nan for f in finals], dtype=float)
+    last = {c[-1] for c in runs} if chains is not None else set()
+    kept = [finals[i][2] if i in last and finals[i] is not None else None for i in range(n)]
+    width = next((k.shape[1] for k in kept if k is not None), 0)
+    out["final_history"], out["final_history_offsets"] = pack_ragged(kept, width)
     return out
 
 

@@ -263,10 +263,16 @@ def block_start(block, prev_block, prev_result):
         return start
     last = prev_block["chains"][:, -1]
     first = block["chains"][:, 0]
+    ragged = "final_history_offsets" in prev_result  # a model with memory: the state is (state, history)
     for r in range(first.size):
         j = last[r]
         if not is_failed(str(prev_result["status"][j])):
             start[first[r]] = (prev_result["final_state"][j], prev_result["final_mode"][j])
+            if ragged:
+                from ..models.delay_carry import unpack_ragged
+
+                hist = unpack_ragged(prev_result["final_history"], prev_result["final_history_offsets"], j)
+                start[first[r]] = None if hist is None else start[first[r]] + (hist,)
     return start
 
 
