@@ -113,7 +113,7 @@ def simulate(config, *, output_from=0.0, normal_force=None, progress=False, star
 
         state, mode, hist = start_of(start)
         y0, m0 = start_state(eng, P, state, mode)
-        H = memory_from(eng, hist)
+        H = memory_from(eng, hist, model.kernel, P, y0)
         G[L.G_INIT] = L.INIT_GIVEN
     if G[L.G_INIT] == L.INIT_EQUILIBRIUM and not eng.steady_rotation(P, tw, tT, np.zeros(eng.NS)):
         raise ConfigError("simulation.initial", "'equilibrium' asked for, but no steady rotation exists at this operating point")

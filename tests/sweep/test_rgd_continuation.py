@@ -67,7 +67,7 @@ def test_a_history_shorter_than_the_next_delay_fails_the_point_in_one_line():
     cfg = _cfg("8 s")
     b = ss.bifurcation(cfg, "bit.blades", [1, 4], initial="down")
     assert str(b.status.values[1]) == "not converged" or str(b.status.values[1]) == "converged"
-    assert str(b.status.values[0]) == "failed: the delay reached further back than the history holds"
+    assert str(b.status.values[0]).startswith("failed: start: the carried history holds"), str(b.status.values[0])
 
 
 def test_continuation_sweep_interrupted_and_resumed_is_bit_identical(tmp_path, monkeypatch):

@@ -305,7 +305,7 @@ def run_point(cfg, t_out, *, start=None, initial=None):
         init = L.INIT_EQUILIBRIUM if (initial or cfg.get("simulation.initial")) == "equilibrium" else L.INIT_REST
     else:
         y0, mode0 = start_state(eng, P, start[0], start[1])
-        H, init = memory_from(eng, start[2]), L.INIT_GIVEN
+        H, init = memory_from(eng, start[2], model.kernel, P, y0), L.INIT_GIVEN
     R, md, H = run_memory(eng, P, float(cfg.get("simulation.rtol")), float(cfg.get("simulation.duration")),
                           20_000_000, init, t_out, Y, O, H, y0=y0, mode0=mode0)
     mrep, ev, res = reported(model, R, md, H)

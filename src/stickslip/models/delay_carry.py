@@ -15,10 +15,15 @@ has not reached yet. Times are shifted so that the predecessor ends at t = 0, an
 event log empty), so :func:`memory_from` only copies it into a fresh memory; t = 0 is added as a
 breaking point of order 0 (the new point's parameters change the derivatives there).
 
-A successor that looks further back than the window (the delay more than doubled from one point to
-the next) is not given a made-up past: its pre-history is marked absent, and the run fails with
-``failed: the delay reached further back than the history holds``. When the window reaches the
-predecessor's own start, its pre-history (a straight line) is carried too, shifted.
+A successor whose delay at its start reaches further back than the window (the delay more than
+doubled from one point to the next) is not run on a made-up past: :func:`memory_from` refuses it
+(``failed: start: …`` in a sweep). Before the window the carried pre-history is the window's
+straight continuation (its mean slope), so that a trial stage of a step the error control
+rejects may look there without failing the run (the engine's "too old" status is sticky); an
+accepted step could reach it only by turning backwards by more than a blade angle. The shifted
+steps stay contiguous as the engine makes them (a rounding gap between two would fail a lookup
+that falls in it). When the window reaches the
+predecessor's own start, its pre-history (a straight line) is carried instead, shifted.
 
 The carried array is what a sweep stores per chain (``final_history``) and what a run dataset
 holds (``final_history``, with ``final_state`` and ``final_mode``): ``simulate(cfg, start=ds)``
@@ -46,15 +51,30 @@ def _step_rows(H, first, n):
     return base + np.arange(first, n) % int(m[hs.HM_CAP])
 
 
-def _earliest(kernel, P, H, y, t_end):
-    """The earliest past time a successor may look back to (NaN: not held, keep all)."""
+def _earliest(kernel, P, H, y, t_end, window=WINDOW):
+    """The past time ``window`` delays back from ``t_end`` (state ``y``); NaN: not held."""
     meta = H[hs.HR_META].copy()  # (a lookup moves the cursor; the caller's memory stays as it was)
     try:
         if kernel.LAG_STATE >= 0:
-            return hs.hist_solve(H, y.shape[0], kernel.LAG_STATE, y[kernel.LAG_STATE] - WINDOW * kernel.lag_value(P))
-        return t_end - WINDOW * kernel.lag_value(P)
+            return hs.hist_solve(H, y.shape[0], kernel.LAG_STATE, y[kernel.LAG_STATE] - window * kernel.lag_value(P))
+        return t_end - window * kernel.lag_value(P)
     finally:
         H[hs.HR_META] = meta
+
+
+def _shifted_steps(steps, t_end):
+    """Stored steps with their start times shifted by ``-t_end`` and kept contiguous as the engine
+    makes them (each start the float sum of the previous start and size: a lookup between two
+    steps must find one of them), the last one ending at t = 0 or just after."""
+    steps = steps.copy()
+    h = steps[:, 1]
+    starts = np.cumsum(np.concatenate([[steps[0, 0] - t_end], h[:-1]]))  # (sequential, as the engine adds)
+    last = -starts[-1]
+    while starts[-1] + last < 0.0:
+        last = np.nextafter(last, np.inf)
+    steps[:, 0] = starts
+    steps[-1, 1] = last
+    return steps
 
 
 def carry(kernel, P, H, y, t_end):
@@ -79,32 +99,40 @@ def carry(kernel, P, H, y, t_end):
     bps = H[hs.HR_BP + ibp:hs.HR_BP + nbp, :2].copy()
     k, nb = rows.size, bps.shape[0]
     C = np.zeros((hs.HR_BP + nb + k, H.shape[1]))
-    C[hs.HR_META, :hs.NMETA] = 0.0
+    C[hs.HR_Z, 0] = -np.inf  # the earliest time held (row HR_Z is a run's scratch row)
     C[hs.HR_META, [hs.HM_COUNT, hs.HM_NBP, hs.HM_CAPBP, hs.HM_CAP]] = k, nb, nb, k
     C[hs.HR_META, [hs.HM_LAG, hs.HM_LAGMIN]] = np.inf
     cyc = int(kernel.CYCLIC)
     shift = y[cyc] if cyc >= 0 else 0.0
+    steps = _shifted_steps(H[rows], t_end)
     if first == 0:  # the window reaches the predecessor's start: its pre-history line, shifted
         C[hs.HR_PRE0, :ns] = H[hs.HR_PRE0, :ns] + t_end * H[hs.HR_PRE1, :ns]
         C[hs.HR_PRE1, :ns] = H[hs.HR_PRE1, :ns]
         if cyc >= 0:
             C[hs.HR_PRE0, cyc] -= shift
-    else:  # no past before the window: a lookup there fails the run (never a made-up history)
-        C[hs.HR_PRE0, :ns] = np.nan
-        C[hs.HR_PRE1, :ns] = 0.0
+    else:  # the window's straight continuation back (its mean slope): reached only by trial stages
+        t_f = steps[0, 0]  # of rejected steps; a successor whose delay needs more fails (memory_from)
+        y_f = H[rows[0], 2:2 + ns]
+        C[hs.HR_PRE1, :ns] = (y - y_f) / (0.0 - t_f) if t_f < 0 else 0.0
+        C[hs.HR_PRE0, :ns] = y_f - t_f * C[hs.HR_PRE1, :ns]
+        if cyc >= 0:
+            C[hs.HR_PRE0, cyc] -= shift
+        C[hs.HR_Z, 0] = t_f  # the earliest time held
     C[hs.HR_BP:hs.HR_BP + nb, :2] = bps
     C[hs.HR_BP:hs.HR_BP + nb, 0] -= t_end
-    steps = H[rows].copy()
-    steps[:, 0] -= t_end
     if cyc >= 0:
         steps[:, 2 + cyc] -= shift
     C[hs.HR_BP + nb:] = steps
     return C
 
 
-def memory_from(eng, C):
+def memory_from(eng, C, kernel, P, y0):
     """A fresh memory of the engine ``eng`` holding the carried history ``C`` (:func:`carry`), with
-    t = 0 a breaking point of order 0; the run from it continues the predecessor."""
+    t = 0 a breaking point of order 0; the run from ``y0`` with parameters ``P`` continues the
+    predecessor. Raises :class:`~stickslip.errors.ConfigError` (field ``start``) if this run's
+    delay at its start reaches before the carried window (the delay more than doubled)."""
+    from ..errors import ConfigError
+
     C = np.asarray(C, float)
     H = eng.new_memory()
     cm = C[hs.HR_META]
@@ -118,6 +146,12 @@ def memory_from(eng, C):
     H[hs.HR_BP + nb, :2] = 0.0, 0.0
     H[_step_rows(H, 0, k)] = C[hs.HR_BP + nb:hs.HR_BP + nb + k]
     meta[hs.HM_COUNT], meta[hs.HM_NBP] = k, nb + 1
+    held = C[hs.HR_Z, 0]
+    if np.isfinite(held):
+        s0 = _earliest(kernel, P, H, np.asarray(y0, float), 0.0, window=1.0)
+        if not s0 >= held:
+            raise ConfigError("start", f"the carried history holds {-held:.6g} s (two delays of the run it continues); "
+                                       f"this run's delay at its start needs {-s0:.6g} s: the delay more than doubled")
     return H
 
 
