@@ -202,8 +202,13 @@ def test_analyses_that_need_a_carried_state_refuse_in_one_line(capsys, argv):
     rc = main(argv)
     err = capsys.readouterr().err.strip()
     assert rc == 2 and len(err.splitlines()) == 1 and ("model" in err or "initial" in err)
-    with pytest.raises(ss.ConfigError, match="periodic_orbit does not apply to model 'rgd'"):
+    with pytest.raises(ss.ConfigError, match="periodic_orbit does not apply to model 'rgd': the RGD model is a delay equation: its state is a history"):
         ss.periodic_orbit(RGD)
+    with pytest.raises(ss.ConfigError, match="continuation does not apply to model 'rgd': the RGD model is a delay"):
+        ss.continuation(RGD, "top_drive.speed", "20 rpm", "60 rpm")
+    with pytest.raises(ss.ConfigError, match="basins does not apply to model 'rgd': its initial condition is a whole history") as exc:
+        ss.basins(RGD, ("bit_speed", "0:5:3"), ("twist", "0:10:3"))
+    assert "\n" not in str(exc.value)
 
 
 def test_map_over_speed_and_hook_load(tmp_path):

@@ -444,8 +444,11 @@ def run_points_delay(base, points, *, initial="rest", chains=None, start=None) -
     return out
 
 
-def refuse_delay_model(cfg, what: str):
-    """Raise the one-line refusal of an analysis that does not carry a delay model's history."""
-    reason = getattr(cfg.spec, "refusal", "")
+def refuse_delay_model(cfg, what: str, reason: str | None = None):
+    """Raise the one-line refusal of an analysis that does not carry a delay model's history (the
+    model's ``refusal``, or the analysis' own ``reason``)."""
+    if not getattr(cfg.spec, "refusal", ""):
+        return
+    reason = reason or cfg.spec.refusal
     if reason:
         raise ConfigError("model", f"{what} does not apply to model '{cfg.model}': {reason}")

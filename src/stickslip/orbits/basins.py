@@ -109,7 +109,9 @@ def basins(cfg, x, y):
     cfg = load_config(cfg)
     from ..models.delay_base import refuse_delay_model
 
-    refuse_delay_model(cfg, "basins")
+    refuse_delay_model(cfg, "basins", "its initial condition is a whole history, not a point of a state "
+                                      "plane, and its separatrix a periodic orbit of the delay equation, which "
+                                      "shooting does not find; compare starts with simulate(cfg, start=run) instead")
     states = model_of(cfg.params).states
     ix, vx, xs = _axis(cfg, states, x, "x")
     iy, vy, ys = _axis(cfg, states, y, "y")
