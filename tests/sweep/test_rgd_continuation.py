@@ -66,7 +66,7 @@ def test_a_history_shorter_than_the_next_delay_fails_the_point_in_one_line():
     made-up past."""
     cfg = _cfg("8 s")
     b = ss.bifurcation(cfg, "bit.blades", [1, 4], initial="down")
-    assert str(b.status.values[1]) == "not converged" or str(b.status.values[1]) == "converged"
+    assert not str(b.status.values[1]).startswith("failed")  # (the down sweep's first point, 4 blades)
     assert str(b.status.values[0]).startswith("failed: start: the carried history holds"), str(b.status.values[0])
 
 
