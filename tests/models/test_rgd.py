@@ -206,9 +206,6 @@ def test_analyses_that_need_a_carried_state_refuse_in_one_line(capsys, argv):
         ss.periodic_orbit(RGD)
     with pytest.raises(ss.ConfigError, match="continuation does not apply to model 'rgd': the RGD model is a delay"):
         ss.continuation(RGD, "top_drive.speed", "20 rpm", "60 rpm")
-    with pytest.raises(ss.ConfigError, match="basins does not apply to model 'rgd': its initial condition is a whole history") as exc:
-        ss.basins(RGD, ("bit_speed", "0:5:3"), ("twist", "0:10:3"))
-    assert "\n" not in str(exc.value)
 
 
 def test_map_over_speed_and_hook_load(tmp_path):

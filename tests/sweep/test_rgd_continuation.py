@@ -11,6 +11,7 @@ import xarray as xr
 from conftest import EXAMPLES
 
 import stickslip as ss
+from stickslip.models import rgd
 from stickslip.models.delay_base import _point, cycle_lag
 from stickslip.sweep import store as store_mod
 
@@ -123,3 +124,25 @@ def test_a_point_runs_in_segments_up_to_max_time_until_it_converges():
     assert out["status"] == "converged" and out["regime"] == "stick-slip", out
     assert 20.0 < out["time_to_steady"] < 100.0 and final is not None
     assert out["period"] == pytest.approx(2.424356 + 2.273885, rel=1e-3)
+
+
+def test_basins_start_each_state_with_the_models_prehistory():
+    """Basins on rgd: each start is a state with the model's pre-history through it. The start at
+    steady drilling (Ω0, X0 with V0) is the run from simulation.initial = "equilibrium", bit for bit
+    over 20 s of the undamped string, which leaves that unstable state (at 14 s) into stick-slip; on the damped
+    string every start of the grid relaxes to steady drilling (converged, bit speed Ω0)."""
+    cfg = ss.load_config(RGD).replace({"simulation.duration": "20 s", "simulation.output_step": "0.05 s"})
+    s = rgd.steady_drilling(cfg.params)
+    w0 = cfg.params.surface_speed
+    b = ss.basins(cfg, ("bit_speed", [0.0, w0]), ("twist", [s["twist"]]))
+    one = ss.simulate(cfg.replace({"simulation.initial": "equilibrium"}))
+    cell = b.isel(twist=0, bit_speed=1)
+    assert str(cell.regime.values) == one.attrs["steady_regime"] == "stick-slip"
+    assert float(cell.stick_fraction) == one.attrs["steady_stick_fraction"]
+    assert float(cell.bit_speed_max) == one.attrs["steady_bit_speed_max"]
+    assert b.attrs["prehistory"].startswith("the model's prehistory")
+    damped = cfg.replace({"string.axial_damping": "1e6 N*s/m", "string.torsional_damping": "500 N*m*s/rad",
+                          "simulation.duration": "20 s", "simulation.max_time": "160 s"})
+    d = ss.basins(damped, ("bit_speed", [0.0, 6.0]), ("twist", [0.0, 20.0]))
+    assert np.all(d.status.values == "converged") and np.all(d.regime.values == "steady")
+    assert np.allclose(d.bit_speed_max.values, w0, rtol=1e-6)

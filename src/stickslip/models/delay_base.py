@@ -290,7 +290,8 @@ def memory_dataset(cfg, t, Y, O, md, R, H):
 def run_point(cfg, t_out, *, start=None, initial=None):
     """One run of a delay model's config recording at ``t_out`` (s), from its ``simulation.initial``
     (or ``initial``), or continuing a predecessor: ``start = (state, mode, carried history)``
-    (:mod:`.delay_carry`). Returns ``(Y, O, M, events, res, final)`` as :func:`run_delay`, plus
+    (:mod:`.delay_carry`); ``(state, mode, None)``: from that state, with the pre-history the
+    model's ``prehistory`` draws through it. Returns ``(Y, O, M, events, res, final)`` as :func:`run_delay`, plus
     ``final``: the run's ``(state, mode, carried history)`` to continue from (None if it failed)."""
     from .._kernel import layout as L
     from .delay_carry import carry, memory_from, start_state
@@ -303,6 +304,8 @@ def run_point(cfg, t_out, *, start=None, initial=None):
     H = y0 = mode0 = None
     if start is None:
         init = L.INIT_EQUILIBRIUM if (initial or cfg.get("simulation.initial")) == "equilibrium" else L.INIT_REST
+    elif start[2] is None:  # a given state, the history the model's prehistory draws through it
+        y0, mode0, init = np.asarray(start[0], float).copy(), start[1], L.INIT_GIVEN
     else:
         y0, mode0 = start_state(eng, P, start[0], start[1])
         H, init = memory_from(eng, start[2], model.kernel, P, y0), L.INIT_GIVEN

@@ -510,6 +510,9 @@ DATASET_VARIABLES = (
     Variable("stuck", "1", "bit stuck (1) or turning (0)"),
 )
 EVENT_NAMES = ("torsional", "axial", "lift-off")
+#: the kernel's states, in order (U, V, Φ, Ω, X): the axes of ``stickslip.basins``
+STATES = tuple(next(v for v in DATASET_VARIABLES if v.name == n)
+               for n in ("bit_position", "bit_axial_speed", "bit_angle", "bit_speed", "twist"))
 
 
 def report(contacts, modes):
@@ -537,7 +540,7 @@ def attrs(p) -> dict:
 
 
 MODEL = register_delay(DelayModel(
-    name="rgd", kernel=__import__("sys").modules[__name__], schema=SCHEMA, build=build, pack=pack, states=(), outputs=(),
+    name="rgd", kernel=__import__("sys").modules[__name__], schema=SCHEMA, build=build, pack=pack, states=STATES, outputs=(),
     variables=variables, dataset_variables=DATASET_VARIABLES, attrs=attrs,
     choices={"hoist.mode": ("rate", "load"), "simulation.initial": ("rest", "equilibrium")},
     defaults={"wear_flat.geometry": 1.0, "string.axial_damping": 0.0, "string.torsional_damping": 0.0},

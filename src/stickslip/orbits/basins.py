@@ -21,7 +21,7 @@ from .shooting import _simulated_guess, newton
 
 __all__ = ["basins", "unstable_slip_orbit"]
 
-UNIT_DIMENSIONS = {"rad": "angle", "rad/s": "angular_speed", "A": "current"}
+UNIT_DIMENSIONS = {"rad": "angle", "rad/s": "angular_speed", "A": "current", "m": "length", "m/s": "speed"}
 
 
 def _axis(cfg, states, spec, field):
@@ -107,11 +107,10 @@ def basins(cfg, x, y):
     from ..io import tag
 
     cfg = load_config(cfg)
-    from ..models.delay_base import refuse_delay_model
+    if getattr(cfg.spec, "delay_kernel", ""):  # a model with memory: each start with its pre-history
+        from .basins_delay import delay_basins
 
-    refuse_delay_model(cfg, "basins", "its initial condition is a whole history, not a point of a state "
-                                      "plane, and its separatrix a periodic orbit of the delay equation, which "
-                                      "shooting does not find; compare starts with simulate(cfg, start=run) instead")
+        return delay_basins(cfg, x, y)
     states = model_of(cfg.params).states
     ix, vx, xs = _axis(cfg, states, x, "x")
     iy, vy, ys = _axis(cfg, states, y, "y")

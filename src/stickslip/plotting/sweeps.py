@@ -20,6 +20,7 @@ REGIME_COLORS = {
     "oscillating": "#fde28b",
     "stuck": "#7f7f7f",
     "unknown": "#ffffff",
+    "bit bounce": "#b2182b",  # (bit–rock models: the bit lifts off)
 }
 #: branch -> (colour, marker size, label)
 BRANCH_STYLE = {
