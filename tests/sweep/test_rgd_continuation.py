@@ -146,3 +146,21 @@ def test_basins_start_each_state_with_the_models_prehistory():
     d = ss.basins(damped, ("bit_speed", [0.0, 6.0]), ("twist", [0.0, 20.0]))
     assert np.all(d.status.values == "converged") and np.all(d.regime.values == "steady")
     assert np.allclose(d.bit_speed_max.values, w0, rtol=1e-6)
+
+
+def test_cli_up_sweep_runs_and_start_is_refused_for_a_model_without_memory(tmp_path, capsys):
+    """`stickslip bifurcation rgd --initial up` runs (it was refused); `simulate(start=…)` of a model
+    without memory is refused in one line naming the field."""
+    from stickslip.cli import main
+    from stickslip.io import load_dataset
+
+    out = tmp_path / "b.nc"
+    rc = main(["bifurcation", str(RGD), "--vary", "top_drive.speed", "--values", "30rpm:40rpm:2", "--initial", "up",
+               "--set", "simulation.duration=2s", "--set", "simulation.initial=rest", "--no-progress", "-o", str(out)])
+    assert rc in (0, 3), capsys.readouterr().err
+    ds = load_dataset(out)
+    assert ds.attrs["initial"] == "up" and ds.attrs["continuation_key"] == "top_drive.speed"
+    assert not any(str(s).startswith("failed") for s in ds.status.values)
+    run = ss.simulate(_cfg("1 s"))
+    with pytest.raises(ss.ConfigError, match="^start: model 'drill_string' has no memory"):
+        ss.simulate(EXAMPLES / "full_scale.toml", start=run)

@@ -362,7 +362,7 @@ def _point(base, changes, start=None):
     history (None if failed).
 
     A point not converged after ``simulation.duration`` D goes on, up to ``simulation.max_time``
-    (default D: no more), in segments that continue the run exactly (state and history carried)
+    (default D: no more; a shorter max_time is the run's length), in segments that continue the run exactly (state and history carried)
     and double it each time (D, 2D, 4D … in total): each is the last half of the run so far, and
     is judged whole — a cycle of several breakaways needs three of its periods in view."""
     from ..errors import StickSlipError
@@ -371,7 +371,9 @@ def _point(base, changes, start=None):
         cfg = base.replace(changes) if changes else base
         duration, dt = float(cfg.get("simulation.duration")), float(cfg.get("simulation.output_step"))
         t_max = cfg.get("simulation.max_time")
-        t_max = duration if t_max is None else max(float(t_max), duration)
+        t_max = duration if t_max is None else float(t_max)
+        if t_max < duration:  # (a shorter max_time: one segment of that length, as for any model)
+            cfg, duration = cfg.replace({"simulation.duration": t_max}), t_max
         initial = None
         if isinstance(start, str):  # a chain's seed: "rest", "equilibrium", or "stable" (steady drilling if stable)
             initial = start if start != "stable" else ("equilibrium" if _stable(cfg) else "rest")
