@@ -162,22 +162,10 @@ def register_delay(model: DelayModel) -> DelayModel:
 def run_delay(cfg, t_out, *, initial=None, max_events=MAX_EVENTS):
     """Run a delay model's config, recording at ``t_out`` (s). Returns ``(Y, O, M, events, res)``:
     states, outputs, reported modes at the output times, the event log ``(times, kind, modes
-    after)``, and the summary (``DelayEngine.run``: status, t, steps, events, breaking points, …)."""
-    model = cfg.spec
-    eng = model.dde()
-    p = cfg.params
-    P = model.pack(p, 1)[0][0]
-    duration = float(cfg.get("simulation.duration"))
-    kind = 2 if (initial or cfg.get("simulation.initial")) == "equilibrium" else 1
-    G = np.array([cfg.get("simulation.rtol"), duration, 20_000_000, kind, duration / 20.0])
-    n = len(t_out)
-    nc = len(model.mode_names)
-    Y, O, M = np.full((n, eng.NS), np.nan), np.full((n, eng.NOUT), np.nan), np.zeros((n, nc), np.int64)
-    ev_t, ev_e, ev_m = np.full(max_events, np.nan), np.zeros(max_events, np.int64), np.zeros((max_events, nc), np.int64)
-    res = np.zeros(eng.NR)
-    eng.run(P, G, np.asarray(t_out, float), Y, O, M, ev_t, ev_e, ev_m, res)
-    k = min(int(res[3]), max_events)
-    return Y, O, M, (ev_t[:k], ev_e[:k], ev_m[:k]), res
+    after)``, and the summary (status, t, steps, events, breaking points, …): :func:`run_point`."""
+    Y, O, M, ev, res, _ = run_point(cfg, t_out, initial=initial)
+    k = min(ev[0].size, max_events)
+    return Y, O, M, tuple(e[:k] for e in ev), res
 
 
 def _fractions(ev, t0, t1, col, value):
