@@ -12,8 +12,8 @@ import stickslip as ss
 RPM = np.pi / 30
 
 
-def _swing(method, mus, **change):
-    cfg = ss.load_config("aarsnes_shor_well_a.toml").replace(
+def _swing(method, mus, config="aarsnes_shor_well_a.toml", **change):
+    cfg = ss.load_config(config).replace(
         {"dynamics.method": method, "bit.wob": 0.0, "top_drive.mode": "pi",
          "contact.static_friction_coefficient": mus, "simulation.duration": 120.0,
          "simulation.output_step": 0.01, **change})
@@ -24,9 +24,10 @@ def _swing(method, mus, **change):
 def test_static_band_of_the_published_law_gives_the_large_off_bottom_swing():
     """Static friction held to 0.5–1 rad/s (the paper's law) with μs/μk = 0.885/0.425: the string
     stick-slips with the bit off bottom (measured 167.9 rpm); with μs = μk it does not (4.5 rpm)."""
-    swing, mean = _swing("lumped", 0.885, **{"contact.regularization_speed": 0.5})
+    shipped = "aarsnes_shor_well_a_off_bottom.toml"  # the band law: regularization_speed 0.5 rad/s
+    swing, mean = _swing("lumped", 0.885, shipped)
     assert swing > 100.0 and mean == pytest.approx(60.0, abs=3.0)
-    swing, mean = _swing("lumped", 0.425, **{"contact.regularization_speed": 0.5})
+    swing, mean = _swing("lumped", 0.425, shipped)
     assert swing < 10.0 and mean == pytest.approx(60.0, abs=1.0)
 
 
