@@ -84,6 +84,39 @@ def timed_axial(cfg, repeats=3):
     return best, int(np.ceil(DURATION / p.time_step * (1 - 1e-12))), int(p.elements) + int(p.axial.cells)
 
 
+def profile_axial(name, cfg, repeats=3):
+    """Where an axial–torsional run's cpu time goes, ns per cell per step: both waves' update with no
+    wall contact and one output; with the 2-D contact, one output; with the outputs every OUT_DT.
+    The sliding nodes: the share of (contact node, output) pairs with the node turning."""
+    import dataclasses
+
+    from stickslip.models import waves_axial_run as war
+
+    p = cfg.params
+    P, tw, tT = ms.pack(p, 1)
+    P = np.ascontiguousarray(P[0])
+    steps = int(np.ceil(DURATION / p.time_step * (1 - 1e-12)))
+    cells = int(p.elements) + int(p.axial.cells) + 1
+    free = dataclasses.replace(p, axial=dataclasses.replace(p.axial, force_static=0 * p.axial.force_static,
+                                                             force_dynamic=0 * p.axial.force_dynamic))
+    t_all, t_end = np.arange(0.0, DURATION + 1e-9, OUT_DT), np.array([DURATION])
+    ns = []
+    for q, t in ((free, t_end), (p, t_end), (p, t_all)):
+        cpu = np.inf
+        for _ in range(repeats):
+            state = war.initial_axial(cfg, q, P, tw, tT)
+            c0 = time.process_time()
+            out, _ = war.march_axial(q, P, tw, tT, state, t, DURATION)
+            cpu = min(cpu, time.process_time() - c0)
+        ns.append(cpu / (steps * cells) * 1e9)
+    fk = np.asarray(p.axial.force_dynamic)
+    node = np.flatnonzero(fk > 0)
+    sliding = float(np.mean(out[:, 0, node] != 0.0))
+    print(f"{name:44s} update {ns[0]:5.1f}  + contact {ns[1] - ns[0]:5.1f} ({node.size} contact nodes, "
+          f"{sliding:.0%} turning: {(ns[1] - ns[0]) * cells / max(sliding * node.size, 1):5.1f} ns per turning "
+          f"node)  + outputs {ns[2] - ns[1]:5.1f}  = {ns[2]:5.1f} ns/cell/step (cpu)", flush=True)
+
+
 def timed(cfg, repeats=3, top_speed=0.0):
     """(best wall time (s), steps, cells, bit speed) of a run from rest (top node at top_speed)."""
     p = cfg.params
@@ -152,8 +185,14 @@ def main(argv=None):
     ap.add_argument("--spread", type=int, default=0, metavar="K")
     ap.add_argument("--no-scipy", action="store_true")
     ap.add_argument("--scipy-duration", type=float, default=10.0)
+    ap.add_argument("--profile", action="store_true", help="only the axial runs' split: update, contact, outputs")
     args = ap.parse_args(argv)
     print(f"load {os.getloadavg()[0]:.2f}; {DURATION:g} s from rest, outputs every {OUT_DT * 1e3:g} ms")
+    if args.profile:
+        timed_axial(long_string(10, axial=True), repeats=1)  # compile (or load the cache)
+        for h in (10, 5):
+            profile_axial(f"3000 m string, axial + torsional, {h} m", long_string(h, axial=True))
+        return
     timed(well(100), repeats=1)  # compile (or load the cache)
     r = {}
     for n in (100, 500, 1000):

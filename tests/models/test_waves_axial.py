@@ -256,3 +256,26 @@ def test_the_load_hoist_holds_the_hook_load_and_frees_the_top():
     assert float(ds.axial_speed[0, 0]) == pytest.approx(1e4 / Za, rel=1e-12)
     fa = ss.natural_frequencies(cfg, n=3, motion="axial", top="drive")
     assert fa == pytest.approx(C_A / (2 * L) * np.array([1, 2, 3]), rel=2e-4)
+
+
+def test_runs_equal_the_solver_before_its_batched_contact_to_rounding():
+    """The shipped wave runs (torsional, and axial + torsional with 2-D contact sliding and sticking,
+    the live normal force, the load hoist, the cutting bit, tests/data/make_waves_reference.py) equal
+    those of the solver before the contact was batched and vectorised (commit 6343fc1) within 1e-12
+    of each variable's largest value; the stick flag exactly."""
+    import importlib.util
+    from pathlib import Path
+
+    data = Path(__file__).resolve().parent.parent / "data"
+    spec = importlib.util.spec_from_file_location("make_waves_reference", data / "make_waves_reference.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    ref = np.load(data / "waves_runs_6343fc1.npz")
+    for name, d in mod.CASES.items():
+        for v, x in mod.variables(ss.simulate(d)).items():
+            old = ref[f"{name}.{v}"]
+            if v == "stuck":
+                np.testing.assert_array_equal(x, old, err_msg=f"{name}.{v}")
+            else:
+                scale = np.max(np.abs(old)) or 1.0
+                assert np.max(np.abs(x - old)) <= 1e-12 * scale, f"{name}.{v}"

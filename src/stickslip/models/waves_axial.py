@@ -40,42 +40,88 @@ NSC = 6  # scalars per output row: bit torque, surface torque, stuck, bit axial 
 
 
 @njit(cache=True, inline="always", error_model="numpy")
+def _contact_start(ra, Ma, ru, Mu, Fs, Fk, mode, s):
+    """:func:`contact2d` up to its root search: ``(kind, v, u, s)`` with kind 0 stuck, 1 a closed
+    form (v, u), 2 sliding, the root search to run from s."""
+    r2 = ra * ra + ru * ru
+    lim = Fk if mode != 0 else Fs
+    if r2 <= lim * lim:
+        return 0, 0.0, 0.0, 0.0
+    if Fk <= 0.0:
+        return 1, ra / Ma, ru / Mu, 0.0
+    if ra == 0.0 or ru == 0.0:  # sliding along one axis: the 1-D closed form
+        if ra == 0.0:
+            return 1, 0.0, math.copysign(math.sqrt(r2) - Fk, ru) / Mu, 0.0
+        return 1, math.copysign(math.sqrt(r2) - Fk, ra) / Ma, 0.0, 0.0
+    if not s > 0.0:
+        s = (math.sqrt(r2) - Fk) * r2 / (ra * ra * Ma + ru * ru * Mu)
+    return 2, 0.0, 0.0, s
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _newton_step(ra2, Ma, ru2, Mu, Fk, s):
+    """Newton's step on ``Q^(−1/2) − 1 = D/√N − 1`` (``N = r_a² d_u² + r_u² d_a²``, ``D = d_a d_u``,
+    ``d_k = M_k s + F_k``): ``(D − √N) N/(D' N − ½ D N')``, one square root and one division, at
+    most half of s."""
+    da, du = Ma * s + Fk, Mu * s + Fk
+    N = ra2 * du * du + ru2 * da * da
+    D = da * du
+    dN = 2.0 * (ra2 * du * Mu + ru2 * da * Ma)
+    dD = Ma * du + Mu * da
+    step = (D - math.sqrt(N)) * N / (dD * N - 0.5 * D * dN)
+    return 0.5 * s if step >= s else step
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _newton(ra2, Ma, ru2, Mu, Fk, s):
+    """Newton from s until its step is under 1e-7 s (quadratic: what is left is ~1e-14 s)."""
+    for _ in range(40):
+        step = _newton_step(ra2, Ma, ru2, Mu, Fk, s)
+        s -= step
+        if abs(step) <= 1e-7 * s:
+            break
+    return s
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _sliding(ra, Ma, ru, Mu, Fk, s):
+    """The sliding velocity ``u_k = r_k s/(M_k s + F_k)`` at the slip speed s."""
+    da, du = Ma * s + Fk, Mu * s + Fk
+    q = s / (da * du)
+    return ra * du * q, ru * da * q
+
+
+@njit(cache=True, inline="always", error_model="numpy")
 def contact2d(ra, Ma, ru, Mu, Fs, Fk, mode, s):
     """The 2-D set-valued contact ``diag(Ma, Mu) u + F ∋ r`` (u = (v, ω r)): stuck while
     ``|r| ≤ F_s`` (``F_k`` once slipping), else ``F = F_k u/|u|``, i.e. ``u_k = r_k s/(M_k s + F_k)``
     with the slip speed ``s = |u|`` the root of ``Q(s) = Σ r_k²/(M_k s + F_k)² = 1``, found by Newton
     on ``Q^(−1/2) − 1`` (linear in s for equal masses: the closed form ``s = (|r| − F_k)/M``), from the
-    last step's s or the closed form with the mean mass. Returns ``(v, u, mode, s)``."""
-    r2 = ra * ra + ru * ru
-    lim = Fk if mode != 0 else Fs
-    if r2 <= lim * lim:
+    last step's s or the closed form with the mean mass. Returns ``(v, u, mode, s)``. The march runs
+    the same steps batched over a step's sliding nodes (:func:`_slide`)."""
+    kind, v, u, s = _contact_start(ra, Ma, ru, Mu, Fs, Fk, mode, s)
+    if kind == 0:
         return 0.0, 0.0, 0, 0.0
-    if Fk <= 0.0:
-        return ra / Ma, ru / Mu, 1, 0.0
-    if ra == 0.0 or ru == 0.0:  # sliding along one axis: the 1-D closed form
-        if ra == 0.0:
-            return 0.0, math.copysign(math.sqrt(r2) - Fk, ru) / Mu, 1, 0.0
-        return math.copysign(math.sqrt(r2) - Fk, ra) / Ma, 0.0, 1, 0.0
-    if not s > 0.0:
-        s = (math.sqrt(r2) - Fk) * r2 / (ra * ra * Ma + ru * ru * Mu)
-    # Q^(−1/2) − 1 = D/√N − 1 with N = r_a² d_u² + r_u² d_a², D = d_a d_u (d_k = M_k s + F_k): its
-    # Newton step (D − √N) N / (D' N − ½ D N') costs one square root and one division
-    ra2, ru2 = ra * ra, ru * ru
-    for _ in range(40):
-        da, du = Ma * s + Fk, Mu * s + Fk
-        N = ra2 * du * du + ru2 * da * da
-        D = da * du
-        dN = 2.0 * (ra2 * du * Mu + ru2 * da * Ma)
-        dD = Ma * du + Mu * da
-        step = (D - math.sqrt(N)) * N / (dD * N - 0.5 * D * dN)
-        if step >= s:
-            step = 0.5 * s
-        s -= step
-        if abs(step) <= 1e-7 * s:  # quadratic: what is left is ~1e-14 s
-            break
-    da, du = Ma * s + Fk, Mu * s + Fk
-    q = s / (da * du)
-    return ra * du * q, ru * da * q, 1, s
+    if kind == 1:
+        return v, u, 1, 0.0
+    s = _newton(ra * ra, Ma, ru * ru, Mu, Fk, s)
+    v, u = _sliding(ra, Ma, ru, Mu, Fk, s)
+    return v, u, 1, s
+
+
+@njit(cache=True, error_model="numpy")
+def _slide(bra, bMa, bru, bMu, bFk, bs, bstep, nb):
+    """Two Newton steps (:func:`_newton_step`) for each of a step's ``nb`` sliding nodes, written
+    without branches so that the loop runs on the vector units (several nodes per instruction):
+    ``bs`` the slip speeds after them, ``bstep`` the last step (the caller goes on where it is over
+    1e-7 s)."""
+    for k in range(nb):
+        ra2, ru2, Ma, Mu, Fk = bra[k] * bra[k], bru[k] * bru[k], bMa[k], bMu[k], bFk[k]
+        s = bs[k]
+        s -= _newton_step(ra2, Ma, ru2, Mu, Fk, s)
+        step = _newton_step(ra2, Ma, ru2, Mu, Fk, s)
+        bs[k] = s - step
+        bstep[k] = step
 
 
 @njit(cache=True, error_model="numpy")
@@ -138,6 +184,121 @@ def cut_step(cut, Za, Aa, Jb, K, dt, A0, A1, w, mode, ws, wd):
 
 
 @njit(cache=True, error_model="numpy")
+def _guests_in(M, A0, Aa0, a, b, aa, ba, Za, da, first, count, fs, fk, k2, k1, k0, ig0, S_t, lo, frac, Fd, ir, Mu,
+               mode, mus, kind, gv, gu, bra, bMa, bru, bMu, bFk, bs):
+    """The first half of a step's interior nodes, read before anything is written (``A0``, ``Aa0``:
+    the top cells' down-going invariants of the step's start): each torsional guest's contact
+    (:func:`_contact_start`) at its normal force, ``kind[i]``: 0 stuck, 1 closed form (``gv``,
+    ``gu``), 2 sliding (batched for :func:`_slide`), 3 no contact, 4 its tension needs this step's
+    value at a host above across an impedance jump (solved in :func:`_guests_out`). Returns the
+    sliding count."""
+    nb = 0
+    Fup = Fd[0]  # this step's tension at the host above, where it does not wait for that host's speed
+    up_known = True
+    for j in range(1, M):
+        Aa = Aa0 if j == 1 else aa[j - 1]
+        Ba = ba[j]
+        cnt = count[j]
+        if cnt > 0:
+            sw = 1.0 / cnt
+            sa, sM = sw * (Ba - Aa), sw * (Za[j - 1] + Za[j] + da[j])
+            for i in range(first[j], first[j] + cnt):
+                if not (fk[i] > 0.0 or fs[i] > 0.0):
+                    kind[i] = 3
+                    continue
+                g = 1.0
+                if k2[i] != 0.0 or k1[i] != 0.0:  # F_N at the live tension (curved hole)
+                    q, f = lo[i], frac[i]
+                    if q == j - 1:
+                        if not up_known:
+                            kind[i] = 4
+                            continue
+                        T = S_t[i] + (1.0 - f) * Fup + f * Fd[j]
+                    else:
+                        T = S_t[i] + (1.0 - f) * Fd[q] + f * Fd[q + 1]
+                    g = math.sqrt(max(k2[i] * T * T + 2.0 * k1[i] * T + k0[i], 0.0)) * ig0[i]
+                A = A0 if i == 1 else a[i - 1]
+                ru, Fs, Fk = (A - b[i]) * ir[i], fs[i] * g, fk[i] * g
+                c, v, u, sl = _contact_start(sa, sM, ru, Mu[i], Fs, Fk, mode[i], mus[i])
+                kind[i], gv[i], gu[i] = c, v, u
+                mode[i] = 0 if c == 0 else 1
+                mus[i] = sl if c == 2 else 0.0
+                if c == 2:
+                    bra[nb], bMa[nb], bru[nb], bMu[nb], bFk[nb], bs[nb] = sa, sM, ru, Mu[i], Fk, sl
+                    nb += 1
+        up_known = Za[j - 1] == Za[j]  # then this step's tension at j is ½(Aa + Ba) whatever its speed
+        Fup = 0.5 * (Aa + Ba)
+    return nb
+
+
+@njit(cache=True, error_model="numpy")
+def _guests_out(M, dt, carry, carry_a, a, b, w, th, aa, ba, va, Fd, Z, Za, da, first, count, fs, fk, k2, k1, k0,
+                ig0, S_t, lo, frac, ir, Mu, iMt, mode, mus, kind, gv, gu, bra, bMa, bru, bMu, bFk, bs, bstep):
+    """The second half: each guest's speeds (the batched ones finished where their last step was over
+    1e-7 s), the hosts' speeds ``v = Σ s v_i`` and tensions, the invariants emitted, in order (the
+    carries passed on). Returns the carries into the bit: ``(carry, carry_a)``."""
+    k = 0
+    for j in range(1, M):
+        Aa = carry_a
+        Ba = ba[j]
+        Ma = Za[j - 1] + Za[j] + da[j]
+        ra = Ba - Aa
+        cnt = count[j]
+        if cnt == 0:
+            vj = ra / Ma
+        else:
+            sw = 1.0 / cnt
+            sa, sM, vfree = sw * ra, sw * Ma, ra / Ma
+            vj = 0.0
+            for i in range(first[j], first[j] + cnt):
+                A = carry
+                B = b[i]
+                wo = w[i]
+                c = kind[i]
+                if c == 3:
+                    vi = vfree
+                    wi = (A - B) * iMt[i]
+                else:
+                    if c == 2:
+                        sl = bs[k]
+                        if not abs(bstep[k]) <= 1e-7 * sl:
+                            sl = _newton(bra[k] * bra[k], bMa[k], bru[k] * bru[k], bMu[k], bFk[k], sl)
+                        vi, ui = _sliding(bra[k], bMa[k], bru[k], bMu[k], bFk[k], sl)
+                        mus[i] = sl
+                        k += 1
+                    elif c == 4:  # the host above is solved: its tension is this step's
+                        vi, ui = _late_guest(i, j, sa, sM, (A - B) * ir[i], Mu, fs, fk, k2, k1, k0, ig0, S_t, lo,
+                                             frac, Fd, mode, mus)
+                    else:
+                        vi, ui = gv[i], gu[i]
+                    wi = ui * ir[i]
+                vj += sw * vi
+                w[i] = wi
+                th[i] += 0.5 * dt * (wo + wi)
+                carry = a[i]
+                a[i] = B + 2.0 * Z[i] * wi
+                b[i - 1] = A - 2.0 * Z[i - 1] * wi
+        va[j] = vj
+        Fd[j] = 0.5 * (Aa + Za[j - 1] * vj + Ba - Za[j] * vj)
+        carry_a = aa[j]
+        aa[j] = Ba - 2.0 * Za[j] * vj
+        ba[j - 1] = Aa + 2.0 * Za[j - 1] * vj
+    return carry, carry_a
+
+
+@njit(cache=True, inline="always", error_model="numpy")
+def _late_guest(i, j, sa, sM, ru, Mu, fs, fk, k2, k1, k0, ig0, S_t, lo, frac, Fd, mode, mus):
+    """A guest whose normal force waits for this step's tension at the host above (kind 4)."""
+    f = frac[i]
+    T = S_t[i] + (1.0 - f) * Fd[j - 1] + f * Fd[j]
+    g = math.sqrt(max(k2[i] * T * T + 2.0 * k1[i] * T + k0[i], 0.0)) * ig0[i]
+    vi, ui, mi, sl = contact2d(sa, sM, ru, Mu[i], fs[i] * g, fk[i] * g, mode[i], mus[i])
+    mode[i] = mi
+    mus[i] = sl
+    return vi, ui
+
+
+@njit(cache=True, error_model="numpy")
 def _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit, va, Fd, S_t, lo, frac, bitT, cutting,
          W, hook, buf, sc):
     """The state at a step as one output row: the torsional fields (``waves._record``) and the
@@ -197,6 +358,10 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
     D = np.empty((4, yt.size))
     pb, nb = np.empty((5, n + 1)), np.empty((5, n + 1))
     ps, ns = np.empty((1, NSC)), np.empty((1, NSC))
+    kind = np.zeros(n + 1, dtype=np.int64)
+    gv, gu = np.zeros(n + 1), np.zeros(n + 1)
+    bra, bMa, bru, bMu, bFk, bs, bstep = (np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1),
+                                          np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1))
     K = Z[n - 1] + P[ms.C_BIT] + d[n]
     A_bit = b[n - 1] + 2.0 * Z[n - 1] * w[n]
     B_top = a[0] - 2.0 * Z[0] * w[0]
@@ -239,49 +404,13 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
             va[0] = (Ba - Ftop) / Za[0]
         carry_a = aa[0]
         aa[0] = Fd[0] - Za[0] * va[0]
-        # the interior axial nodes, each with its torsional guests
-        for j in range(1, M):
-            Aa = carry_a
-            Ba = ba[j]
-            Ma = Za[j - 1] + Za[j] + da[j]
-            # its torsional guests, in order (the torsional carry passed on), written out here: a
-            # call with this many arrays costs more in reference counting than the node's update
-            ra = Ba - Aa
-            cnt = count[j]
-            if cnt == 0:
-                vj = ra / Ma
-            else:
-                sw = 1.0 / cnt
-                sa, sM, vfree = sw * ra, sw * Ma, ra / Ma
-                vj = 0.0
-                for i in range(first[j], first[j] + cnt):
-                    A = carry
-                    B = b[i]
-                    wo = w[i]
-                    if fk[i] > 0.0 or fs[i] > 0.0:
-                        g = 1.0
-                        if k2[i] != 0.0 or k1[i] != 0.0:  # F_N at the live tension (curved hole)
-                            q, f = lo[i], frac[i]
-                            T = S_t[i] + (1.0 - f) * Fd[q] + f * Fd[q + 1]
-                            g = math.sqrt(max(k2[i] * T * T + 2.0 * k1[i] * T + k0[i], 0.0)) * ig0[i]
-                        vi, ui, mi, sl = contact2d(sa, sM, (A - B) * ir[i], Mu[i], fs[i] * g, fk[i] * g, mode[i], mus[i])
-                        mode[i] = mi
-                        mus[i] = sl
-                        wi = ui * ir[i]
-                    else:
-                        vi = vfree
-                        wi = (A - B) * iMt[i]
-                    vj += sw * vi
-                    w[i] = wi
-                    th[i] += 0.5 * dt * (wo + wi)
-                    carry = a[i]
-                    a[i] = B + 2.0 * Z[i] * wi
-                    b[i - 1] = A - 2.0 * Z[i - 1] * wi
-            va[j] = vj
-            Fd[j] = 0.5 * (Aa + Za[j - 1] * vj + Ba - Za[j] * vj)
-            carry_a = aa[j]
-            aa[j] = Ba - 2.0 * Za[j] * vj
-            ba[j - 1] = Aa + 2.0 * Za[j - 1] * vj
+        # the interior axial nodes and their torsional guests: read, the sliding contacts batched, written
+        nsl = _guests_in(M, carry, carry_a, a, b, aa, ba, Za, da, first, count, fs, fk, k2, k1, k0, ig0, S_t, lo,
+                         frac, Fd, ir, Mu, mode, mus, kind, gv, gu, bra, bMa, bru, bMu, bFk, bs)
+        _slide(bra, bMa, bru, bMu, bFk, bs, bstep, nsl)
+        carry, carry_a = _guests_out(M, dt, carry, carry_a, a, b, w, th, aa, ba, va, Fd, Z, Za, da, first, count, fs,
+                                     fk, k2, k1, k0, ig0, S_t, lo, frac, ir, Mu, iMt, mode, mus, kind, gv, gu, bra,
+                                     bMa, bru, bMu, bFk, bs, bstep)
         # the bit
         wo = w[n]
         if cutting:
