@@ -123,6 +123,26 @@ def top_step(P, yt, B0, B1, Z0, d0, Jt, dt, fs, fk, mode, D, ys):
     return mode
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def top_node(P, a, b, w, th, yt, mode, Z0, d0, Jt, dt, fs0, fk0, speed_mode, wset, B_top, D, ys):
+    """One step of torsional node 0: the set speed imposed (speed mode) or the drive's step
+    (:func:`top_step`, ``B`` from the last step's ``B_top`` to the arriving ``b[0]``), its angle, and
+    the invariant it emits down. Returns ``(carry, B_top)``: cell 0's down-going invariant of the
+    step's start (arriving at node 1) and the arrived ``b[0]``."""
+    B1 = b[0]
+    wo = w[0]
+    if speed_mode:
+        w[0] = wset
+    else:
+        yt[0] = w[0]
+        mode[0] = top_step(P, yt, B_top, B1, Z0, d0, Jt, dt, fs0, fk0, mode[0], D, ys)
+        w[0] = yt[0]
+    th[0] += 0.5 * dt * (wo + w[0])
+    carry = a[0]
+    a[0] = B1 + 2.0 * Z0 * w[0]
+    return carry, B1
+
+
 @njit(cache=True, error_model="numpy")
 def _record(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit, out_w, out_t, out_th, sc, j):
     """Write the state at a step into output row j: node speeds, torques and angles, and the
@@ -185,18 +205,8 @@ def run(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mo
         if due and not fresh:
             _record(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, pw, pt, pth, psc, 0)
         # the top node
-        B1 = b[0]
-        wo = w[0]
-        if speed_mode:
-            w[0] = wset
-        else:
-            yt[0] = w[0]
-            mode[0] = top_step(P, yt, B_top, B1, Z[0], d[0], Jt, dt, fs[0], fk[0], mode[0], D, ys)
-            w[0] = yt[0]
-        th[0] += 0.5 * dt * (wo + w[0])
-        carry = a[0]
-        a[0] = B1 + 2.0 * Z[0] * w[0]
-        B_top = B1
+        carry, B_top = top_node(P, a, b, w, th, yt, mode, Z[0], d[0], Jt, dt, fs[0], fk[0], speed_mode, wset, B_top,
+                                D, ys)
         # the nodes along the string
         for i in range(1, n):
             A = carry

@@ -33,7 +33,7 @@ from numba import njit
 
 from . import multi_section as ms
 from . import top_drive as td
-from .waves import M_TD, _record, bit_step, top_step
+from .waves import M_TD, _record, bit_step, top_node
 
 TWO_PI = 2.0 * math.pi
 NSC = 6  # scalars per output row: bit torque, surface torque, stuck, bit axial speed, WOB, hook load
@@ -383,18 +383,8 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
             _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, va, Fd, S_t, lo, frac,
                  T_bit, cutting, W, hook0 + Fd[0], pb, ps)
         # the top: torsional node 0 (the drive), axial node 0 (the hoist)
-        B1 = b[0]
-        wo = w[0]
-        if speed_mode:
-            w[0] = wset
-        else:
-            yt[0] = w[0]
-            mode[0] = top_step(P, yt, B_top, B1, Z[0], d[0], Jt, dt, fs[0], fk[0], mode[0], D, ys)
-            w[0] = yt[0]
-        th[0] += 0.5 * dt * (wo + w[0])
-        carry = a[0]
-        a[0] = B1 + 2.0 * Z[0] * w[0]
-        B_top = B1
+        carry, B_top = top_node(P, a, b, w, th, yt, mode, Z[0], d[0], Jt, dt, fs[0], fk[0], speed_mode, wset, B_top,
+                                D, ys)
         Ba = ba[0]
         if rate_mode:
             va[0] = V
