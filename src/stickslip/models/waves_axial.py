@@ -184,7 +184,7 @@ def cut_step(cut, Za, Aa, Jb, K, dt, A0, A1, w, mode, ws, wd):
 
 
 @njit(cache=True, error_model="numpy")
-def _guests_in(M, A0, Aa0, a, b, aa, ba, Za, da, first, count, fs, fk, k2, k1, k0, ig0, S_t, lo, frac, Fd, ir, Mu,
+def _guests_in(M, A0, Aa0, a, b, aa, ba, Za, swh, sMh, first, count, fs, fk, k2, k1, k0, ig0, S_t, lo, frac, Fd, ir, Mu,
                mode, mus, kind, gv, gu, bra, bMa, bru, bMu, bFk, bs):
     """The first half of a step's interior nodes, read before anything is written (``A0``, ``Aa0``:
     the top cells' down-going invariants of the step's start): each torsional guest's contact
@@ -200,8 +200,7 @@ def _guests_in(M, A0, Aa0, a, b, aa, ba, Za, da, first, count, fs, fk, k2, k1, k
         Ba = ba[j]
         cnt = count[j]
         if cnt > 0:
-            sw = 1.0 / cnt
-            sa, sM = sw * (Ba - Aa), sw * (Za[j - 1] + Za[j] + da[j])
+            sa, sM = swh[j] * (Ba - Aa), sMh[j]
             for i in range(first[j], first[j] + cnt):
                 if not (fk[i] > 0.0 or fs[i] > 0.0):
                     kind[i] = 3
@@ -232,7 +231,7 @@ def _guests_in(M, A0, Aa0, a, b, aa, ba, Za, da, first, count, fs, fk, k2, k1, k
 
 
 @njit(cache=True, error_model="numpy")
-def _guests_out(M, dt, carry, carry_a, a, b, w, th, aa, ba, va, Fd, Z, Za, da, first, count, fs, fk, k2, k1, k0,
+def _guests_out(M, dt, carry, carry_a, a, b, w, th, aa, ba, va, Fd, Z, Za, Mah, swh, sMh, first, count, fs, fk, k2, k1, k0,
                 ig0, S_t, lo, frac, ir, Mu, iMt, mode, mus, kind, gv, gu, bra, bMa, bru, bMu, bFk, bs, bstep):
     """The second half: each guest's speeds (the batched ones finished where their last step was over
     1e-7 s), the hosts' speeds ``v = Σ s v_i`` and tensions, the invariants emitted, in order (the
@@ -241,14 +240,13 @@ def _guests_out(M, dt, carry, carry_a, a, b, w, th, aa, ba, va, Fd, Z, Za, da, f
     for j in range(1, M):
         Aa = carry_a
         Ba = ba[j]
-        Ma = Za[j - 1] + Za[j] + da[j]
         ra = Ba - Aa
         cnt = count[j]
         if cnt == 0:
-            vj = ra / Ma
+            vj = ra / Mah[j]
         else:
-            sw = 1.0 / cnt
-            sa, sM, vfree = sw * ra, sw * Ma, ra / Ma
+            sw = swh[j]
+            sa, sM = sw * ra, sMh[j]
             vj = 0.0
             for i in range(first[j], first[j] + cnt):
                 A = carry
@@ -256,7 +254,7 @@ def _guests_out(M, dt, carry, carry_a, a, b, w, th, aa, ba, va, Fd, Z, Za, da, f
                 wo = w[i]
                 c = kind[i]
                 if c == 3:
-                    vi = vfree
+                    vi = ra / Mah[j]
                     wi = (A - B) * iMt[i]
                 else:
                     if c == 2:
@@ -359,6 +357,13 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
     pb, nb = np.empty((5, n + 1)), np.empty((5, n + 1))
     ps, ns = np.empty((1, NSC)), np.empty((1, NSC))
     kind = np.zeros(n + 1, dtype=np.int64)
+    # per host: its axial mass Z_u + Z_l + d_a, each guest's share s = 1/count, and of the mass
+    Mah, swh, sMh = np.zeros(M), np.zeros(M), np.zeros(M)
+    for j in range(1, M):
+        Mah[j] = Za[j - 1] + Za[j] + da[j]
+        if count[j] > 0:
+            swh[j] = 1.0 / count[j]
+            sMh[j] = swh[j] * Mah[j]
     gv, gu = np.zeros(n + 1), np.zeros(n + 1)
     bra, bMa, bru, bMu, bFk, bs, bstep = (np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1),
                                           np.zeros(n + 1), np.zeros(n + 1), np.zeros(n + 1))
@@ -395,12 +400,12 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
         carry_a = aa[0]
         aa[0] = Fd[0] - Za[0] * va[0]
         # the interior axial nodes and their torsional guests: read, the sliding contacts batched, written
-        nsl = _guests_in(M, carry, carry_a, a, b, aa, ba, Za, da, first, count, fs, fk, k2, k1, k0, ig0, S_t, lo,
+        nsl = _guests_in(M, carry, carry_a, a, b, aa, ba, Za, swh, sMh, first, count, fs, fk, k2, k1, k0, ig0, S_t, lo,
                          frac, Fd, ir, Mu, mode, mus, kind, gv, gu, bra, bMa, bru, bMu, bFk, bs)
         _slide(bra, bMa, bru, bMu, bFk, bs, bstep, nsl)
-        carry, carry_a = _guests_out(M, dt, carry, carry_a, a, b, w, th, aa, ba, va, Fd, Z, Za, da, first, count, fs,
-                                     fk, k2, k1, k0, ig0, S_t, lo, frac, ir, Mu, iMt, mode, mus, kind, gv, gu, bra,
-                                     bMa, bru, bMu, bFk, bs, bstep)
+        carry, carry_a = _guests_out(M, dt, carry, carry_a, a, b, w, th, aa, ba, va, Fd, Z, Za, Mah, swh, sMh, first,
+                                     count, fs, fk, k2, k1, k0, ig0, S_t, lo, frac, ir, Mu, iMt, mode, mus, kind, gv,
+                                     gu, bra, bMa, bru, bMu, bFk, bs, bstep)
         # the bit
         wo = w[n]
         if cutting:
