@@ -172,7 +172,7 @@ def _record(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit,
     sc[j, 2] = 1.0 if mb == 0 else 0.0
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def run(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, t_out,
         out_w, out_t, out_th, sc):
     """March ``nsteps`` steps of Δt from the state (a, b: the invariants in flight, cell e's

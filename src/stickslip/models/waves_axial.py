@@ -324,7 +324,7 @@ def _mix(pb, ps, nb, ns, out, osc, j, f):
     osc[j, 2] = ps[0, 2] if f < 0.5 else ns[0, 2]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, nogil=True, error_model="numpy")
 def run_axial(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va, Fd,
               S_t, first, count, lo, frac, rad, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut, hook0, T0,
               t_out, out, osc):
