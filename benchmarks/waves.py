@@ -15,7 +15,10 @@
   5 % of the peak bit speed), the measure benchmarks/multi_section.py ``--spread`` gives the
   engine's regularised contact.
 
-``python benchmarks/waves.py [--spread K] [--no-scipy] [--scipy-duration 10]``
+* ``--profile``: only the axial runs' split, ns per cell per step: both waves' update (no wall
+  contact, one output), + the 2-D contact, + the outputs every 10 ms.
+
+``python benchmarks/waves.py [--spread K] [--no-scipy] [--scipy-duration 10] [--profile]``
 """
 
 from __future__ import annotations
