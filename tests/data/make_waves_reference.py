@@ -65,6 +65,26 @@ def cutting():
             "simulation": {"duration": 8.0, "output_step": 0.02}}
 
 
+def build_at_the_collars():
+    """tests/models/test_waves_axial.py's build-and-hold well with the build low enough (1400–2000 m,
+    to 40°) that the collars' impedance jump (at 1850 m) lies in the curved hole, picked up at
+    0.2 m/s while turned at 60 rpm from rest: guests whose normal force takes this step's tension at
+    a host across the jump."""
+    return {"model": "multi_section",
+            "well": {"survey": [["0 m", "0 deg", "0 deg"], ["1400 m", "0 deg", "0 deg"], ["2000 m", "40 deg", "0 deg"]],
+                     "mud_density": "1200 kg/m^3", "open_static": 0.3, "open_dynamic": 0.25},
+            "component": [{"name": "collars", "length": "150 m", "outer_diameter": "6.75 in",
+                           "inner_diameter": "2.8125 in"},
+                          {"name": "drill pipe", "outer_diameter": "5 in", "inner_diameter": "4.276 in"}],
+            "discretization": {"element_length": "10 m"},
+            "dynamics": {"method": "characteristics", "axial": True},
+            "hoist": {"mode": "rate", "rate": "-0.2 m/s"},
+            "top_drive": {"mode": "speed", "speed": "60 rpm"},
+            "bit": {"radius": "0.108 m", "wob": 0.0},
+            "friction": {"law": "coulomb", "static_torque": "1 N*m", "dynamic_torque": "0 N*m"},
+            "simulation": {"duration": 8.0, "output_step": 0.02}}
+
+
 def torsional(n, **changes):
     """The shipped Aarsnes–Shor well, torsional only, ``n`` cells, the field PI, on bottom."""
     d = ss.load_config(EX / "aarsnes_shor_well_a.toml").replace(changes).to_dict()
@@ -81,6 +101,7 @@ CASES = {
     "axial_well_load_speed": well_components({"mode": "load", "load": "900 kN"},
                                              **{"top_drive.mode": "speed"}),
     "axial_cutting_pi": cutting(),
+    "axial_build_at_the_collars": build_at_the_collars(),
     "torsional_well_pi": torsional(150),
     "torsional_well_off_bottom_speed": torsional(100, **{"bit.wob": 0.0, "top_drive.mode": "speed"}),
 }
