@@ -18,11 +18,10 @@ import pytest
 from conftest import ROOT
 
 SRC = ROOT / "src"
-#: circles left, each a deferred import: the wave solver's run behind ``simulate``'s dispatch and
-#: the delay models behind the runner's
+#: the circle left, a deferred import: the wave solver's run behind ``simulate``'s dispatch (the
+#: points runners import the sweep's outputs from the leaf ``sweep.outputs``, not the runner)
 KNOWN = {
     frozenset({"stickslip.models.waves_run", "stickslip.simulate"}),
-    frozenset({"stickslip.models.delay_base", "stickslip.sweep.runner"}),
 }
 
 

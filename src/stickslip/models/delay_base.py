@@ -402,7 +402,7 @@ def run_points_delay(base, points, *, initial="rest", chains=None, start=None) -
     ``final_history_offsets`` (the carried histories, ragged: :func:`.delay_carry.pack_ragged`)."""
     from concurrent.futures import ThreadPoolExecutor
 
-    from ..sweep.runner import OUTPUTS
+    from ..sweep.outputs import OUTPUTS
     from ..sweep.threads import n_threads
     from .delay_carry import pack_ragged
 

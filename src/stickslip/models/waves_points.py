@@ -45,7 +45,7 @@ def _point(base, changes, initial):
 
 def run_points_waves(base, points, *, initial="rest", chains=None, start=None) -> dict:
     """:func:`stickslip.sweep.runner.run_points` for a wave-solver config (see the module)."""
-    from ..sweep.runner import OUTPUTS
+    from ..sweep.outputs import OUTPUTS
     from ..sweep.threads import n_threads
 
     if chains is not None or (start is not None and any(s is not None for s in start)):

@@ -17,32 +17,12 @@ from .._kernel.codes import decode
 from ..errors import ConfigError
 from ..system import model_of, run_settings
 from . import _flow
+from .axes import state_axis as _axis
 from .shooting import _simulated_guess, newton
 
 __all__ = ["basins", "unstable_slip_orbit"]
 
-UNIT_DIMENSIONS = {"rad": "angle", "rad/s": "angular_speed", "A": "current", "m": "length", "m/s": "speed"}
 
-
-def _axis(cfg, states, spec, field):
-    if not (isinstance(spec, (tuple, list)) and len(spec) == 2):
-        raise ConfigError(field, "expected (state name, values)")
-    name, values = spec
-    names = [s.name for s in states]
-    if name not in names:
-        raise ConfigError(field, f"unknown state {name!r}; one of {', '.join(n for n in names)}")
-    var = states[names.index(name)]
-    dim = UNIT_DIMENSIONS.get(var.units, "dimensionless")
-    from ..sweep.limits import check_size
-    from ..units import parse_spec, to_si
-
-    if isinstance(values, str):
-        v = parse_spec(values, dim, field, limit=check_size)
-    else:
-        v = np.array([to_si(x, dim, field) for x in np.ravel(values).tolist()], dtype=float)
-    if v.size < 1 or not np.all(np.isfinite(v)):
-        raise ConfigError(field, "values must be finite, at least one")
-    return names.index(name), var, v
 
 
 def _runs(cfg, pt, base, ix, xs, iy, ys):

@@ -50,7 +50,7 @@ def delay_basins(cfg, x, y):
     from ..io import tag
     from ..models.delay_base import _point
     from ..sweep.threads import n_threads
-    from .basins import _axis
+    from .axes import state_axis as _axis
 
     model = cfg.spec
     ix, vx, xs = _axis(cfg, model.states, x, "x")

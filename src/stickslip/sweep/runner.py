@@ -15,16 +15,11 @@ from ..config import _check_key, _parse, load_config
 from ..errors import StickSlipError
 from ..metrics import severity
 from ..system import run_settings
+from .outputs import OUTPUTS
 from .threads import run_chunked
 
 __all__ = ["OUTPUTS", "continuation_start", "prepare", "run_points"]
 
-#: per-point outputs: name -> units
-OUTPUTS = {
-    "bit_speed_max": "rad/s", "bit_speed_min": "rad/s", "bit_speed_mean": "rad/s", "period": "s",
-    "stick_fraction": "1", "severity": "1", "regime": "", "status": "", "time_to_steady": "s",
-    "bounce_fraction": "1",  # bit–rock (delay) models only; NaN for the others
-}
 _INITIALS = {"rest": L.INIT_REST, "equilibrium": L.INIT_EQUILIBRIUM, "stable": L.INIT_STABLE}
 _NUMBERS = {int, float, np.float64, np.float32, np.int64, np.int32}  # swept values taken as SI numbers
 
