@@ -146,7 +146,7 @@ def _prune(folder: Path, prefix: str, keep: str):
                 continue
         except OSError:
             continue
-        for f in [old, *(folder / "__pycache__").glob(f"{old.stem}.*")]:
+        for f in [old, old.with_suffix(".lock"), *(folder / "__pycache__").glob(f"{old.stem}.*")]:
             try:
                 f.unlink()
             except OSError:
@@ -227,9 +227,80 @@ def engine(kernel):
         mod = importlib.util.module_from_spec(spec)
         sys.modules[name] = mod
         spec.loader.exec_module(mod)
+        _lock_compiles(mod, path.with_suffix(".lock"))
         mod.__kernel__ = kernel
         _ENGINES[key] = mod
         return mod
+
+
+#: how long (s) a process waits for another one compiling the same engine before compiling it itself
+LOCK_WAIT = 900.0
+
+
+class _CompileLock:
+    """A cross-process lock on one engine's compiles (``flock`` on a file beside the engine).
+
+    Processes sharing the cache (the workers of a test run, the threads of a sweep pool in another
+    process) would otherwise compile the same engine at the same time, each for minutes. With it, the
+    second one waits, then finds the first one's compile in numba's cache (numba looks there first).
+    Taken inside numba's in-process compiler lock, re-entrant (a compile nests its callees'); waits
+    at most :data:`LOCK_WAIT` s (then compiles without it: never a deadlock); a no-op without
+    ``fcntl`` (Windows) or when the file cannot be opened."""
+
+    def __init__(self, path: Path):
+        self.path, self.depth, self.fd = path, 0, None
+
+    def __enter__(self):
+        self.depth += 1
+        if self.depth == 1:
+            self.fd = _acquire(self.path)
+
+    def __exit__(self, *exc):
+        self.depth -= 1
+        if self.depth == 0 and self.fd is not None:
+            os.close(self.fd)  # releases the flock
+            self.fd = None
+
+
+def _acquire(path: Path):
+    """An open descriptor of ``path`` holding its exclusive flock, or None (see :class:`_CompileLock`)."""
+    try:
+        import fcntl
+
+        fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+    except (ImportError, OSError):
+        return None
+    deadline = time.monotonic() + LOCK_WAIT
+    while True:
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return fd
+        except BlockingIOError:
+            if time.monotonic() > deadline:
+                os.close(fd)
+                return None
+            time.sleep(0.2)
+        except OSError:
+            os.close(fd)
+            return None
+
+
+def _lock_compiles(mod, path: Path):
+    """Route every compile of the engine module's own functions through one :class:`_CompileLock`."""
+    from numba.core.compiler_lock import global_compiler_lock
+    from numba.core.registry import CPUDispatcher
+
+    lock = _CompileLock(path)
+
+    def locked(compile_):
+        def compile(sig):
+            with global_compiler_lock, lock:
+                return compile_(sig)
+        return compile
+
+    for value in list(vars(mod).values()):
+        if isinstance(value, CPUDispatcher) and getattr(value.py_func, "__module__", None) == mod.__name__:
+            value.compile = locked(value.compile)
 
 
 def specialise(module, tag: str, constants: dict):
