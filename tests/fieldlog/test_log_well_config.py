@@ -19,8 +19,20 @@ WELL = EXAMPLES / "aarsnes_shor_well_a_components.toml"
 
 
 @pytest.fixture(scope="module")
-def synthetic():
-    return synthetic_log(WELL, [(60 * RPM, 60e3), (150 * RPM, 40e3)], drill_time=100.0)
+def well(tmp_path_factory):
+    """The shipped components well discretised into 101 elements instead of its 25-m elements (103):
+    the element count of the shipped section well (aarsnes_shor_well_a.toml), so that the engine
+    compiled for it serves this file too (one engine fewer in a cold suite: docs/testing.md)."""
+    text = WELL.read_text()
+    assert 'element_length = "25 m"' in text
+    path = tmp_path_factory.mktemp("well") / WELL.name
+    path.write_text(text.replace('element_length = "25 m"', "elements = 101"))
+    return path
+
+
+@pytest.fixture(scope="module")
+def synthetic(well):
+    return synthetic_log(well, [(60 * RPM, 60e3), (150 * RPM, 40e3)], drill_time=100.0)
 
 
 def test_stand_config_puts_the_components_at_the_stands_bit_depth():
@@ -36,12 +48,12 @@ def test_stand_config_puts_the_components_at_the_stands_bit_depth():
     assert bha == pytest.approx(230.46, abs=1e-9)
 
 
-def test_model_against_a_synthetic_log_with_a_components_well(synthetic, tmp_path, capsys):
+def test_model_against_a_synthetic_log_with_a_components_well(synthetic, well, tmp_path, capsys):
     ds, truth = synthetic
     assert truth["regime"][0] == "stick-slip" and truth["severity"][1] < 0.05  # the second: steady on a log
     write_field_log(ds, tmp_path / "log.xml", "witsml", nulls=[("surface_torque", 5)])
     rc = main(["log", "analyze", str(tmp_path / "log.xml"), "--channels", str(EXAMPLES / "log_channels.toml"),
-               "--well", str(WELL), "-o", str(tmp_path / "log.nc"),
+               "--well", str(well), "-o", str(tmp_path / "log.nc"),
                "--plot", str(tmp_path / "log.png")])
     out = capsys.readouterr().out
     assert rc == 0 and "model vs log    2 of 2 stands agree" in out, out
