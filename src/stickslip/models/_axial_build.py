@@ -49,7 +49,8 @@ class Axial:
     rate: float  # block speed (m/s, > 0 lowering the string)
     load: float  # hook load (N)
     wob: float  # the bit's force with a torsional law (N)
-    cutting: tuple  # (a, n, ε, ζ, σ, l, μ, γ) of law = "cutting", or ()
+    cutting: tuple  # (a, n, ε, ζ, σ, l, μ, γ) of law = "cutting" or "regenerative", or ()
+    regenerative: bool = False  # law = "regenerative": the depth of cut the blade ahead left (models.waves_regen)
 
     @property
     def wave_time(self):
@@ -77,7 +78,7 @@ def _hoist(cfg):
 
 
 def _cutting(cfg):
-    if cfg.get("friction.law") != "cutting":
+    if cfg.get("friction.law") not in ("cutting", "regenerative"):
         return ()
     from .rgd import _blades, _check_positive
 
@@ -165,7 +166,8 @@ def build_axial(cfg, rec, well, string, acounts):
     return Axial(cells=int(sum(acounts)), depth=adepth, impedance=Za, wave_speed=ca, damping=damping, static=static,
                  static_t=static_t, host=host, first=first, count=count, lo=lo, frac=frac, radius=radius,
                  force_static=fs, force_dynamic=fk, k2=k2, k1=k1, k0=k0, hoist=mode, rate=rate, load=load,
-                 wob=float(cfg.get("bit.wob", 0.0) or 0.0) if not cut else 0.0, cutting=cut)
+                 wob=float(cfg.get("bit.wob", 0.0) or 0.0) if not cut else 0.0, cutting=cut,
+                 regenerative=cfg.get("friction.law") == "regenerative")
 
 
 def _hosts(adepth, tdepth):

@@ -238,8 +238,9 @@ def build(cfg) -> MultiSection:
     axial = bool(cfg.get("dynamics.axial", False))
     if axial and method != "characteristics":
         raise ConfigError("dynamics.axial", "needs dynamics.method = 'characteristics' (the axial wave is the wave solver's)")
-    if cfg.get("friction.law") == "cutting" and not axial:
-        raise ConfigError("friction.law", "'cutting' needs dynamics.axial = true (the depth of cut is the bit's axial motion)")
+    law = cfg.get("friction.law")
+    if law in ("cutting", "regenerative") and not axial:
+        raise ConfigError("friction.law", f"'{law}' needs dynamics.axial = true (the depth of cut is the bit's axial motion)")
     if axial:
         from ._axial_build import youngs_modulus
 
@@ -291,7 +292,7 @@ def build(cfg) -> MultiSection:
 def _friction(cfg):
     """The bit's torsional law; ``cutting`` (the wave solver's axial bit, models.waves_axial) packs a
     placeholder the cutting bit does not use."""
-    if cfg.get("friction.law") == "cutting":
+    if cfg.get("friction.law") in ("cutting", "regenerative"):
         from ..params import Coulomb
 
         return Coulomb(1e-9, 0.0)

@@ -34,9 +34,10 @@ from numba import njit
 from . import multi_section as ms
 from . import top_drive as td
 from .waves import M_TD, _record, bit_step, top_node
+from .waves_regen import H_DN, regen_step
 
 TWO_PI = 2.0 * math.pi
-NSC = 6  # scalars per output row: bit torque, surface torque, stuck, bit axial speed, WOB, hook load
+NSC = 7  # scalars per output row: bit torque, surface torque, stuck, bit axial speed, WOB, hook load, depth of cut
 
 
 @njit(cache=True, inline="always", error_model="numpy")
@@ -298,7 +299,7 @@ def _late_guest(i, j, sa, sM, ru, Mu, fs, fk, k2, k1, k0, ig0, S_t, lo, frac, Fd
 
 @njit(cache=True, error_model="numpy")
 def _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit, va, Fd, S_t, lo, frac, bitT, cutting,
-         W, hook, buf, sc):
+         W, hook, dn, buf, sc):
     """The state at a step as one output row: the torsional fields (``waves._record``) and the
     axial speed and tension at the torsional nodes, the scalars."""
     _record(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit, buf[0:1], buf[1:2], buf[2:3], sc, 0)
@@ -312,6 +313,7 @@ def _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d0, fs0, fk0, Abit, va
     sc[0, 3] = va[va.size - 1]
     sc[0, 4] = W
     sc[0, 5] = hook
+    sc[0, 6] = dn
 
 
 @njit(cache=True, error_model="numpy")
@@ -327,31 +329,33 @@ def _mix(pb, ps, nb, ns, out, osc, j, f):
 @njit(cache=True, nogil=True, error_model="numpy")
 def run_axial(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va, Fd,
               S_t, first, count, lo, frac, rad, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut, hook0, T0,
-              t_out, out, osc):
+              t_out, out, osc, hist, hs):
     iMt, Mu, ir = np.zeros(Z.size + 1), np.zeros(Z.size + 1), np.zeros(Z.size + 1)
     for i in range(1, Z.size):
         Mt = Z[i - 1] + Z[i] + d[i]
         iMt[i], Mu[i], ir[i] = 1.0 / Mt, Mt / (rad[i] * rad[i]), 1.0 / rad[i]
     return _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va,
                   Fd, S_t, first, count, lo, frac, iMt, Mu, ir, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut,
-                  hook0, T0, t_out, out, osc)
+                  hook0, T0, t_out, out, osc, hist, hs)
 
 
 @njit(cache=True, error_model="numpy")
 def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th, mode, yt, Za, da, aa, ba, va, Fd,
            S_t, first, count, lo, frac, iMt, Mu, ir, k2, k1, k0, ig0, mus, rate_mode, V, Ftop, Wbit, cut, hook0, T0,
-           t_out, out, osc):
+           t_out, out, osc, hist, hs):
     """March ``nsteps`` common steps of both waves from the state (torsional as :func:`waves.run`;
     axial: ``aa``/``ba`` the deviation invariants in flight, cell j's down-going one arriving at
     node j+1, its up-going one at node j; ``va`` the node speeds, ``Fd`` the node tensions' deviation
     from the hanging tension), writing output rows at ``t_out`` (linear between steps): ``out[j]``
     (5, N+1) = speed, torque, angle, axial speed, tension at the torsional nodes; ``osc[j]`` the
     scalars. ``rate_mode``: the top moves at ``V``; else its deviation tension is ``Ftop``. The bit
-    carries ``Wbit`` (torsional laws) or cuts (``cut``, 8 values). Returns the outputs written."""
+    carries ``Wbit`` (torsional laws) or cuts (``cut``, 8 values), regeneratively where ``hist`` (its
+    record, :mod:`.waves_regen`) has more than one column. Returns the outputs written."""
     n = Z.size
     M = Za.size
     nout = t_out.size
     cutting = cut.size > 0
+    regen = hist.shape[1] > 1
     ys = np.empty_like(yt)
     D = np.empty((4, yt.size))
     pb, nb = np.empty((5, n + 1)), np.empty((5, n + 1))
@@ -377,7 +381,7 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
     jo = 0
     while jo < nout and t_out[jo] <= 0.0:
         _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, va, Fd, S_t, lo, frac, T_bit,
-             cutting, W, hook0 + Fd[0], pb, ps)
+             cutting, W, hook0 + Fd[0], hs[H_DN] if regen else math.nan, pb, ps)
         _mix(pb, ps, pb, ps, out, osc, jo, 0.0)
         jo += 1
     fresh = False
@@ -386,7 +390,7 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
         due = jo < nout and t_out[jo] <= t1 * (1.0 + 1e-13)
         if due and not fresh:
             _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, va, Fd, S_t, lo, frac,
-                 T_bit, cutting, W, hook0 + Fd[0], pb, ps)
+                 T_bit, cutting, W, hook0 + Fd[0], hs[H_DN] if regen else math.nan, pb, ps)
         # the top: torsional node 0 (the drive), axial node 0 (the hoist)
         carry, B_top = top_node(P, a, b, w, th, yt, mode, Z[0], d[0], Jt, dt, fs[0], fk[0], speed_mode, wset, B_top,
                                 D, ys)
@@ -408,7 +412,10 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
                                      gu, bra, bMa, bru, bMu, bFk, bs, bstep)
         # the bit
         wo = w[n]
-        if cutting:
+        if regen:
+            wn, mn, vb, W, T_bit = regen_step(cut, Za[M - 1], carry_a, Jb, K, dt, A_bit, carry, w[n], mode[n],
+                                              ws_bit, wd_bit, va[M], hist, hs)
+        elif cutting:
             wn, mn, vb, W, T_bit = cut_step(cut, Za[M - 1], carry_a, Jb, K, dt, A_bit, carry, w[n], mode[n],
                                             ws_bit, wd_bit)
         else:
@@ -424,7 +431,7 @@ def _march(P, tw, tT, Z, d, fs, fk, Jt, Jb, dt, nsteps, speed_mode, a, b, w, th,
         ba[M - 1] = -W + Za[M - 1] * vb
         if due:
             _row(P, tw, tT, a, b, Z, w, th, yt, mode, speed_mode, d[0], fs[0], fk[0], A_bit, va, Fd, S_t, lo, frac,
-                 T_bit, cutting, W, hook0 + Fd[0], nb, ns)
+                 T_bit, cutting, W, hook0 + Fd[0], hs[H_DN] if regen else math.nan, nb, ns)
             while jo < nout and t_out[jo] <= t1 * (1.0 + 1e-13):
                 f = min(max((t_out[jo] - k * dt) / dt, 0.0), 1.0)
                 _mix(pb, ps, nb, ns, out, osc, jo, f)

@@ -75,9 +75,24 @@ def initial_axial(cfg, p, P, tw, tT):
         va[0] = -Fd[0] / ax.impedance[0]
         aa[0] = 2.0 * Fd[0]
     T0 = 0.0
-    if cfg.get("simulation.initial") == "equilibrium":
+    steady = cfg.get("simulation.initial") == "equilibrium"
+    if steady:
         T0 = _equilibrium(cfg, p, P, tw, tT, Z, d, fk, ig0, (a, b, w, mode, yt, aa, ba, va, Fd, mus))
-    return a, b, w, th, mode, yt, aa, ba, va, Fd, mus, T0
+    return (a, b, w, th, mode, yt, aa, ba, va, Fd, mus, T0) + _record(p, P, w[n], va[M], steady)
+
+
+def _record(p, P, Om, V, steady):
+    """The regenerative bit's record and scalars (:mod:`.waves_regen`; one empty column otherwise)."""
+    from . import waves_regen as wr
+
+    ax = p.axial
+    if not ax.regenerative:
+        return np.zeros((2, 1)), np.zeros(wr.NH)
+    dt, nb = float(p.time_step), ax.cutting[1]
+    size = wr.record_size(2 * math.pi / (nb * abs(float(P[ms.TD0 + td.T_W]))), dt)
+    hist, hs = wr.new_record(size, 0.0, 0.0, V, Om, dt, steady)
+    hs[wr.H_DN] = 2 * math.pi * V / (nb * Om) if steady and Om > 0 else 0.0
+    return hist, hs
 
 
 def M_TD():
@@ -135,7 +150,7 @@ def march_axial(p, P, tw, tT, state, t_out, t_end):
     ax = p.axial
     Z, d, _, _ = _arrays(p)
     fs, fk, ig0, cut = axial_arrays(p)
-    a, b, w, th, mode, yt, aa, ba, va, Fd, mus, T0 = state
+    a, b, w, th, mode, yt, aa, ba, va, Fd, mus, T0, hist, hs = state
     n = Z.size
     dt = float(p.time_step)
     nsteps = int(math.ceil(t_end / dt * (1 - 1e-12)))
@@ -147,5 +162,5 @@ def march_axial(p, P, tw, tT, state, t_out, t_end):
     run_axial(P, tw, tT, Z, d, fs, fk, Jt, float(p.bit_inertia), dt, nsteps, p.top_mode == "speed", a, b, w, th, mode,
               yt, ax.impedance, ax.damping, aa, ba, va, Fd, ax.static_t, ax.first, ax.count, ax.lo, ax.frac,
               ax.radius, ax.k2, ax.k1, ax.k0, ig0, mus, ax.hoist == "rate", float(ax.rate), Ftop, float(ax.wob), cut,
-              hook0, float(T0), np.ascontiguousarray(t_out, dtype=float), out, osc)
+              hook0, float(T0), np.ascontiguousarray(t_out, dtype=float), out, osc, hist, hs)
     return out, osc

@@ -120,8 +120,10 @@ def _axial_variables(ds, p, out, SC):
         v = vals[name]
         ds[name] = (("time",) if v.ndim == 1 else ("time", "depth"), v, {"units": units, "long_name": long_name})
     ax = p.axial
+    if ax.regenerative:
+        ds["depth_of_cut"] = (("time",), SC[:, 6], {"units": "m", "long_name": "depth of cut per blade d_n"})
     ds.attrs.update(axial=1, axial_cells=int(ax.cells), axial_wave_time=ax.wave_time, hoist=ax.hoist,
-                    bit_law="cutting" if ax.cutting else "torsional")
+                    bit_law=("regenerative" if ax.regenerative else "cutting") if ax.cutting else "torsional")
 
 
 def _summary(t, w, stuck, duration, sampled_metrics, severity):
