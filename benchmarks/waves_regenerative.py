@@ -42,7 +42,8 @@ def run(damping, h, duration=60.0):
 def stats(ds):
     s = ds.sel(time=slice(30.0, None))
     return {"lifted": float(np.mean(s.wob.values == 0)), "mean WOB kN": float(s.wob.mean()) / 1e3,
-            "std/mean WOB": f"{float(s.wob.std() / s.wob.mean()):.2e}", "ROP m/h": float(s.bit_axial_speed.mean()) * 3600,
+            "std/mean WOB": f"{float(s.wob.std() / s.wob.mean()):.2e}",
+            "ROP m/h": float(s.bit_axial_speed.mean()) * 3600,
             "stuck": float(s.stuck.mean())}
 
 
@@ -103,7 +104,8 @@ def main():
             print(f"damping {damping} N*s/m/m, cells {h} m (dt {ds.attrs['time_step'] * 1e3:.3f} ms, {el:.2f} s):",
                   {k: (round(v, 5) if isinstance(v, float) else v) for k, v in stats(ds).items()})
         a, b = res[10.0].sel(time=slice(0.0, 10.0)), res[5.0].sel(time=slice(0.0, 10.0))
-        print(f"  0–10 s, max |WOB(dt) − WOB(dt/2)| / mean: {float(np.max(np.abs(a.wob - b.wob)) / b.wob.mean()):.3g}")
+        gap = float(np.max(np.abs(a.wob - b.wob)) / b.wob.mean())
+        print(f"  0–10 s, max |WOB(dt) − WOB(dt/2)| / mean: {gap:.3g}")
         med, p99, mx = record_error(damping)
         print(f"  record at 2dt vs dt, error / mean d_n: median {med:.2e}, 99th percentile {p99:.2e}, max {mx:.2e}")
         if damping == 30:

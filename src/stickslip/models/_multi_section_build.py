@@ -240,7 +240,8 @@ def build(cfg) -> MultiSection:
         raise ConfigError("dynamics.axial", "needs dynamics.method = 'characteristics' (the axial wave is the wave solver's)")
     law = cfg.get("friction.law")
     if law in ("cutting", "regenerative") and not axial:
-        raise ConfigError("friction.law", f"'{law}' needs dynamics.axial = true (the depth of cut is the bit's axial motion)")
+        raise ConfigError("friction.law",
+                          f"'{law}' needs dynamics.axial = true (the depth of cut is the bit's axial motion)")
     if axial:
         from ._axial_build import youngs_modulus
 
