@@ -1484,11 +1484,11 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res, H):
     # breakaways: time, cyclic state, cumulative stuck time, peak speed of the slip phase before it
     ba = np.zeros((NB, 5))  # (and the least speed of that cycle)
     ba_y = np.zeros((NB, NS))  # the state at each breakaway
-    ba_base = 0  # first breakaway a repeat may be compared with (the last restart's)
+    ba_base = ZERO  # first breakaway a repeat may be compared with (the last restart's)
     slip_max = -np.inf
     slip_min = np.inf
-    nbreak = 0
-    nev = 0
+    nbreak = ZERO  # (counters start at ZERO, an int64: a literal 0 compiles the callees they reach twice)
+    nev = ZERO
     stuck_cum = 0.0
     run_min = np.inf
     stat_since = -1.0
@@ -1497,7 +1497,7 @@ def _run(P, tw, tT, y, mode, G, sc, tau, out_t, out_y, out_o, out_mode, res, H):
     converged = False
     t = 0.0
     h = min(1e-3 * tau, t_end) if t_end > 0.0 else 0.0
-    nsteps = 0
+    nsteps = ZERO
     eq_next = 0.0  # next time to look for a nearby stable equilibrium (stop mode)
     stuck_next = 0.0  # next time to try to prove contact 0 stuck for good
     stuck_wait = tau
@@ -1834,7 +1834,7 @@ def flow_steps(P, tw, tT, y0, mode0, sec, nret, t_stop, rtol, maxsteps, out, ev)
     _rhs(P, tw, tT, M, H, 0.0, y, K, ROW0)
     t = 0.0
     h = min(1e-3 * tau, t_stop)
-    nev, nr, nsteps, status = 0, 0, 0, FL_NO_RETURN
+    nev, nr, nsteps, status = ZERO, ZERO, ZERO, FL_NO_RETURN
     stuck = 0.0
     wmin = y[SPEED]
     wmax = y[SPEED]
