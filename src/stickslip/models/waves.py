@@ -62,18 +62,22 @@ def bit_law(P, tw, tT, v):
     return dynamic_torque(P, ms.F0, tw, tT, v) + P[ms.WD_BIT]
 
 
+@njit(cache=True, inline="always", error_model="numpy")
+def bit_trapezoid(Jb, K, dt, A0, A1, w):
+    """``(M, r)`` of the bit node's step ``M ω_new = r − T_f``: the trapezoid of
+    ``J_b ω' = A − K ω − T_f`` (``J_b = 0``: the algebraic ``K ω = A1 − T_f``). Shared by every bit law."""
+    if Jb > 0.0:
+        return Jb / dt + 0.5 * K, (Jb / dt - 0.5 * K) * w + 0.5 * (A0 + A1)
+    return K, A1
+
+
 @njit(cache=True, error_model="numpy")
 def bit_step(P, tw, tT, Jb, K, dt, A0, A1, w, mode):
     """One step of the bit node, ``J_b ω' = A − K ω − T_f``, ``K = Z + C_bit + d_N``: trapezoidal in
     the linear part, the friction set-valued at the new speed (its sliding value at the step's mean
     speed, one correction). ``J_b = 0``: the algebraic ``K ω + T_f ∋ A1``. Returns ``(ω, mode)``."""
     ts = max(_static(P, ms.F0) + P[ms.WS_BIT], P[ms.TSMIN])
-    if Jb > 0.0:
-        M = Jb / dt + 0.5 * K
-        r = (Jb / dt - 0.5 * K) * w + 0.5 * (A0 + A1)
-    else:
-        M = K
-        r = A1
+    M, r = bit_trapezoid(Jb, K, dt, A0, A1, w)
     v0 = abs(w)
     if mode != 0:
         q = r - mode * bit_law(P, tw, tT, v0)

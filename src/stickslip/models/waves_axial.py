@@ -33,7 +33,7 @@ from numba import njit
 
 from . import multi_section as ms
 from . import top_drive as td
-from .waves import M_TD, _record, bit_step, top_node
+from .waves import M_TD, _record, bit_step, bit_trapezoid, top_node
 from .waves_regen import H_DN, regen_step
 
 TWO_PI = 2.0 * math.pi
@@ -148,12 +148,7 @@ def cut_step(cut, Za, Aa, Jb, K, dt, A0, A1, w, mode, ws, wd):
         Wf, c1 = wfm, math.pi * a * a * eps * (R - wfm)
     Tf = 0.5 * gamma * mu * a * Wf
     T0 = c1 / Kw + Tf
-    if Jb > 0.0:
-        M = Jb / dt + 0.5 * K
-        r = (Jb / dt - 0.5 * K) * w + 0.5 * (A0 + A1)
-    else:
-        M = K
-        r = A1
+    M, r = bit_trapezoid(Jb, K, dt, A0, A1, w)
     om = 0.0
     if r > T0 + ws or (mode > 0 and r > Tf + wd):
         a2, a1, a0 = M * Za, M * Kw + (Tf + wd - r) * Za, (Tf + wd - r) * Kw + c1

@@ -27,6 +27,8 @@ import math
 import numpy as np
 from numba import njit
 
+from .waves import bit_trapezoid
+
 TWO_PI = 2.0 * math.pi
 H_U, H_PHI, H_HEAD, H_COUNT, H_J, H_DN, H_BR, NH = 0, 1, 2, 3, 4, 5, 6, 7  # the bit's scalars (hs)
 LIFTED, CUT, HELD, UP, TOUCH = 0, 1, 2, 3, 4  # the axial branches
@@ -123,11 +125,7 @@ def regen_step(cut, Za, Aa, Jb, K, dt, A0, A1, w, mode, ws, wd, v0, hist, hs):
     lag = TWO_PI / n
     R, h = -Aa, 0.5 * dt
     U, phi = hs[H_U], hs[H_PHI]
-    if Jb > 0.0:
-        M = Jb / dt + 0.5 * K
-        r = (Jb / dt - 0.5 * K) * w + 0.5 * (A0 + A1)
-    else:
-        M, r = K, A1
+    M, r = bit_trapezoid(Jb, K, dt, A0, A1, w)
     pn = phi + dt * w
     om, mo, v, W, T, dn, br, hu, u0 = 0.0, mode, 0.0, 0.0, 0.0, 0.0, 0, h, U + h * v0
     for _ in range(2):  # the lag at the predicted angle, then at the new one
